@@ -26,16 +26,22 @@ def region(delta: np.ndarray, band: np.ndarray, out: np.ndarray) -> None:
             out[j] = 0
 
 
-@njit(cache=True)
-def _step(x, phi, ga, gb, g1d, u0, u1, d, out):
+@njit(cache=True, fastmath=True)
+def _step(x, steps, k, lev, u0, u1, d, z, out):
+    """One step of level ``lev`` with system ``k`` of the bank: out = [Φ Γa Γb Γ1]·[x u0 u1 d]
+    (one contiguous row product each)."""
     m = x.size
     nu = u0.size
     for i in range(m):
-        s = g1d[i] * d
-        for j in range(m):
-            s += phi[i, j] * x[j]
-        for j in range(nu):
-            s += ga[i, j] * u0[j] + gb[i, j] * u1[j]
+        z[i] = x[i]
+    for i in range(nu):
+        z[m + i] = u0[i]
+        z[m + nu + i] = u1[i]
+    z[m + 2 * nu] = d
+    for i in range(m):
+        s = 0.0
+        for j in range(z.size):
+            s += steps[k, lev, i, j] * z[j]
         out[i] = s
 
 
@@ -141,9 +147,10 @@ def _brief_contact(x, xn, n, rb, rb0, band, pattern, tau):
 
 
 @njit(cache=True)
-def _near_separation(x, n, rb, rb0, band, pattern, ddot, tau):
-    """A mesh in contact that could leave it within the next step: its margin beyond the
-    band is less than what its speed and (last step's) acceleration can cover in tau."""
+def _separation_level(x, n, rb, rb0, band, pattern, ddot, h, lev, top):
+    """The first level from ``lev`` (at most ``top``) whose step cannot take a mesh in
+    contact out of it: its margin beyond the band exceeds what its speed and (last step's)
+    acceleration cover in the step, |v|·τ + |a|·τ²/2."""
     for j in range(rb.shape[0]):
         if pattern[j] == 0:
             continue
@@ -153,19 +160,114 @@ def _near_separation(x, n, rb, rb0, band, pattern, ddot, tau):
             d += rb[j, i] * x[i]
             v += rb[j, i] * x[n + i]
         margin = pattern[j] * d - band[j]
-        if margin < abs(v) * tau + 0.5 * abs(ddot[j]) * tau * tau:
-            return True
-    return False
+        while lev < top:
+            tau = h / (1 << lev)
+            if margin >= abs(v) * tau + 0.5 * abs(ddot[j]) * tau * tau:
+                break
+            lev += 1
+    return lev
+
+
+@njit(cache=True)
+def _rhs(x, frac, u0, u1, d, n, kr, cr, c0, minv, rb, rb0, kb, cb, band, pattern, drag_i, out):
+    """ẋ of the reduced system in contact pattern ``pattern``, forcing at fraction ``frac``
+    of the step (linear between u0 and u1, drag d held): the same model the step matrices
+    integrate, written out for the split of an event step."""
+    for i in range(n):
+        f = u0[i] + frac * (u1[i] - u0[i]) + c0[i]
+        for j in range(n):
+            f -= kr[i, j] * x[j] + cr[i, j] * x[n + j]
+        out[n + i] = f
+        out[i] = x[n + i]
+    if drag_i >= 0:
+        out[n + drag_i] += d
+    for j in range(rb.shape[0]):
+        if pattern[j] == 0:
+            continue
+        dl = rb0[j]
+        vl = 0.0
+        for i in range(n):
+            dl += rb[j, i] * x[i]
+            vl += rb[j, i] * x[n + i]
+        force = kb[j] * (dl - pattern[j] * band[j]) + cb[j] * vl
+        for i in range(n):
+            out[n + i] -= rb[j, i] * force
+    for i in range(n):
+        out[n + i] *= minv[i]
+
+
+@njit(cache=True)
+def _rk4(x, a, b, tau, u0, u1, d, n, kr, cr, c0, minv, rb, rb0, kb, cb, band, pattern,
+         drag_i):  # fmt: skip
+    """x advanced in place over fractions [a, b] of a step of length tau, by classical RK4:
+    the event steps are so short (ω·τ ≲ 10⁻²) that one RK4 step is exact to rounding."""
+    m = x.size
+    k1, k2, k3, k4, y = (np.empty(m), np.empty(m), np.empty(m), np.empty(m), np.empty(m))
+    dt = (b - a) * tau
+    _rhs(x, a, u0, u1, d, n, kr, cr, c0, minv, rb, rb0, kb, cb, band, pattern, drag_i, k1)
+    for i in range(m):
+        y[i] = x[i] + 0.5 * dt * k1[i]
+    c = 0.5 * (a + b)
+    _rhs(y, c, u0, u1, d, n, kr, cr, c0, minv, rb, rb0, kb, cb, band, pattern, drag_i, k2)
+    for i in range(m):
+        y[i] = x[i] + 0.5 * dt * k2[i]
+    _rhs(y, c, u0, u1, d, n, kr, cr, c0, minv, rb, rb0, kb, cb, band, pattern, drag_i, k3)
+    for i in range(m):
+        y[i] = x[i] + dt * k3[i]
+    _rhs(y, b, u0, u1, d, n, kr, cr, c0, minv, rb, rb0, kb, cb, band, pattern, drag_i, k4)
+    for i in range(m):
+        x[i] += dt * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]) / 6.0
+
+
+@njit(cache=True)
+def _crossing(x, xn, n, rb, rb0, band, old, new, tau):
+    """The fraction of the step where the first mesh that changed region meets its band
+    edge, from the Hermite cubic through δ and δ' at the step's ends (Newton from the
+    linear guess); -1 when no mesh changed (a slip or lock event)."""
+    first = 2.0
+    for j in range(rb.shape[0]):
+        if new[j] == old[j]:
+            continue
+        edge = (new[j] if old[j] == 0 else old[j]) * band[j]
+        da = rb0[j]
+        db = rb0[j]
+        va = 0.0
+        vb = 0.0
+        for i in range(n):
+            da += rb[j, i] * x[i]
+            db += rb[j, i] * xn[i]
+            va += rb[j, i] * x[n + i]
+            vb += rb[j, i] * xn[n + i]
+        ma, mb = va * tau, vb * tau
+        r = (edge - da) / (db - da) if db != da else 0.5
+        r = min(max(r, 0.0), 1.0)
+        for _ in range(4):
+            h00 = 2 * r**3 - 3 * r**2 + 1
+            h10 = r**3 - 2 * r**2 + r
+            h01 = -2 * r**3 + 3 * r**2
+            h11 = r**3 - r**2
+            g = h00 * da + h10 * ma + h01 * db + h11 * mb - edge
+            dg = (
+                (6 * r**2 - 6 * r) * (da - db)
+                + (3 * r**2 - 4 * r + 1) * ma
+                + (3 * r**2 - 2 * r) * mb
+            )
+            if dg == 0.0:
+                break
+            r = min(max(r - g / dg, 0.0), 1.0)
+        first = min(first, r)
+    return first if first <= 1.0 else -1.0
 
 
 @njit(cache=True)
 def run(
     x, P, P_end, n, s,
-    codes, phis, gas, gbs, g1ds, uconst, lms, lconst, cmats,
+    codes, steps, uconst, lms, lconst, cmats,
     U, lu, lcap, usrc, scap,
     rb, rb0, band, pattern,
     sr, ssign, smask, l_drag, drag_i, drag_c, h,
     rec_every, rec_offset, rec_x, rec_p, acc, contact_levels,
+    kr, cr, c0, minv, kb, cb, counts,
 ):  # fmt: skip
     """Advance from position P to P_end, in units of h/2^L from the first sample.
 
@@ -178,7 +280,8 @@ def run(
 
     Returns (status, position, bank index, records): status 0 at P_end, 1 for a slip or lock
     event, 2 for a contact pattern not in the bank (``pattern`` then holds it). States are
-    recorded where (rec_offset + P) is a multiple of rec_every. Near a possible separation
+    recorded where (rec_offset + P) is a multiple of rec_every; ``counts`` accumulates the
+    steps tried and the contact changes. Near a possible separation
     of a mesh in contact (faster than a step of h may show) the step is halved, down to
     h/2^contact_levels. ``acc`` accumulates
     [source work, damping, clutch slip, drag, body friction] by the trapezoid rule; ``smask``
@@ -186,7 +289,8 @@ def run(
     """
     nb = rb.shape[0]
     nl = lconst.shape[1]
-    levels = phis.shape[1] - 1
+    levels = steps.shape[1] - 1
+    z = np.empty(steps.shape[3])
     unit = 1 << levels
     now = np.empty(nb, dtype=np.int64)
     delta = np.empty(nb)
@@ -203,25 +307,27 @@ def run(
     p = P / unit
     _interp(usrc, p, us)
     _interp(scap, p, sc)
-    pw = _power(x, n, cmats[s], us, sr, sc, smask, drag_i, drag_c)
+    pw = np.zeros(5)
+    qw = np.zeros(5)
+    _power(x, n, cmats[s], us, sr, sc, smask, drag_i, drag_c, pw)
     ddot = np.zeros(nb)  # mesh deflection accelerations over the last step
     floor = 0
+    hunting = False
     while P < P_end:
         lev = floor
         while lev < levels and (
             P % (1 << (levels - lev)) != 0 or P + (1 << (levels - lev)) > P_end
         ):
             lev += 1
-        while lev < contact_levels and _near_separation(
-            x, n, rb, rb0, band, pattern, ddot, h / (1 << lev)
-        ):
-            lev += 1
+        if lev < contact_levels:
+            lev = _separation_level(x, n, rb, rb0, band, pattern, ddot, h, lev, contact_levels)
         span_units = 1 << (levels - lev)
         span = span_units / unit
         p = P / unit
+        counts[0] += 1
         d = _drag(x, n, drag_i, drag_c)
         _forcing(U, uconst[s], p, span, u0, u1)
-        _step(x, phis[s, lev], gas[s, lev], gbs[s, lev], g1ds[s, lev], u0, u1, d, xn)
+        _step(x, steps, s, lev, u0, u1, d, z, xn)
         _locks(lu, lcap, lconst[s], p + span, l1, c1)
         crossed = _event(xn, n, rb, rb0, band, pattern, sr, ssign, lms[s], l1, c1, l_drag, d,
                          now, delta)  # fmt: skip
@@ -229,13 +335,29 @@ def run(
             crossed = _brief_contact(x, xn, n, rb, rb0, band, pattern, span * h)
         if crossed and lev < levels:
             floor = lev + 1  # retry from the same point with half the step
+            hunting = True
             continue
+        if crossed:
+            # the finest step holds a contact change: redo it exactly, the old pattern up
+            # to the crossing and the new one after it, so the event time is not rounded
+            # to the step (the mesh damping force jumps there)
+            r = _crossing(x, xn, n, rb, rb0, band, pattern, now, span * h)
+            if r >= 0.0:
+                counts[1] += 1
+                _interp(U, p, u0)
+                _interp(U, p + span, u1)
+                for i in range(2 * n):
+                    xn[i] = x[i]
+                _rk4(xn, 0.0, r, span * h, u0, u1, d, n, kr, cr, c0, minv, rb, rb0, kb, cb,
+                     band, pattern, drag_i)  # fmt: skip
+                _rk4(xn, r, 1.0, span * h, u0, u1, d, n, kr, cr, c0, minv, rb, rb0, kb, cb,
+                     band, now, drag_i)  # fmt: skip
         _interp(usrc, p + span, us)
         _interp(scap, p + span, sc)
-        qw = _power(xn, n, cmats[s], us, sr, sc, smask, drag_i, drag_c)
+        _power(xn, n, cmats[s], us, sr, sc, smask, drag_i, drag_c, qw)
         for i in range(5):
             acc[i] += 0.5 * h * span * (pw[i] + qw[i])
-        pw = qw
+            pw[i] = qw[i]
         for j in range(nb):
             va = 0.0
             vb = 0.0
@@ -246,7 +368,11 @@ def run(
         for i in range(2 * n):
             x[i] = xn[i]
         P += span_units
-        floor = 0
+        # hunting an event: this half did not cross, so the other half does (it ends where
+        # the step that crossed ended): go straight to its first half
+        floor = min(lev + 1, levels) if hunting and not crossed else 0
+        if crossed:
+            hunting = False
         if (rec_offset + P) % rec_every == 0:
             for i in range(2 * n):
                 rec_x[nrec, i] = x[i]
@@ -272,7 +398,7 @@ def run(
         if found < 0:
             return 2, P, s, nrec
         s = found
-        pw = _power(x, n, cmats[s], us, sr, sc, smask, drag_i, drag_c)
+        _power(x, n, cmats[s], us, sr, sc, smask, drag_i, drag_c, pw)
     return 0, P, s, nrec
 
 
@@ -297,9 +423,10 @@ def _locks(lu, lcap, lconst, p, l1, c1):
 
 
 @njit(cache=True)
-def _power(x, n, cmat, usrc, sr, scap, smask, drag_i, drag_c):
+def _power(x, n, cmat, usrc, sr, scap, smask, drag_i, drag_c, out):
     """Source power and the dissipation rates (damping, clutch slip, drag, body friction)."""
-    out = np.zeros(5)
+    for i in range(5):
+        out[i] = 0.0
     for i in range(n):
         v = x[n + i]
         out[0] += usrc[i] * v
@@ -316,4 +443,3 @@ def _power(x, n, cmat, usrc, sr, scap, smask, drag_i, drag_c):
         out[4] += (1.0 - smask[j]) * loss
     if drag_i >= 0:
         out[3] = drag_c * abs(x[n + drag_i]) ** 3
-    return out

@@ -69,14 +69,26 @@ _THETA13 = 5.371920351148152
 
 
 def expm(A: np.ndarray) -> np.ndarray:
-    """Matrix exponential by Padé(13) with scaling and squaring.
+    """Matrix exponential by Padé(13) with scaling and squaring (see :func:`expm_minus_identity`)."""
+    return np.eye(A.shape[0]) + expm_minus_identity(A)
+
+
+def expm_minus_identity(A: np.ndarray) -> np.ndarray:
+    """exp(A) − I, accurate to working precision in its own magnitude even where exp(A) is
+    close to I; by Padé(13) with scaling and squaring.
+
+    A short step's exponential is I + E with E small: stored as I + E it keeps only the
+    digits of E that survive next to 1, and every squaring doubles that rounding. Here the
+    Padé quotient gives E = (V − U)⁻¹·2U directly and the squarings run on E itself,
+    E ← 2E + E², so E keeps its relative precision however small the step (the simulation
+    builds its bisection steps, down to 10⁻¹⁰ s, this way).
 
     The scaling uses the norms of powers of A, ‖A^k‖^(1/k) (Al-Mohy and Higham, "A new
     scaling and squaring algorithm for the matrix exponential", 2009), not ‖A‖: the step
     matrices here are badly scaled (speeds against angles, entries 1 and 10^10), where
-    ‖A‖ would call for many more squarings and lose digits to them. The simulation needs
-    one exponential per linear system it meets; ``scipy.linalg.expm`` spends milliseconds
-    on its norm estimates for these small matrices, this a fraction of one.
+    ‖A‖ would call for many more squarings and lose digits to them. ``scipy.linalg.expm``
+    spends milliseconds on its norm estimates for these small matrices, this a fraction of
+    one.
     """
     n = A.shape[0]
     eye = np.eye(n)
@@ -95,7 +107,7 @@ def expm(A: np.ndarray) -> np.ndarray:
     U = A @ (A6 @ (b[13] * A6 + b[11] * A4 + b[9] * A2) + b[7] * A6 + b[5] * A4 + b[3] * A2
              + b[1] * eye)  # fmt: skip
     V = A6 @ (b[12] * A6 + b[10] * A4 + b[8] * A2) + b[6] * A6 + b[4] * A4 + b[2] * A2 + b[0] * eye
-    R = np.linalg.solve(V - U, V + U)
+    E = np.linalg.solve(V - U, 2.0 * U)
     for _ in range(s):
-        R = R @ R
-    return R
+        E = 2.0 * E + E @ E
+    return E

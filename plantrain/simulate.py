@@ -29,7 +29,7 @@ from .assembly import assemble
 from .errors import SolverError
 from .graph import build_graph, coordinates_of, edges_of
 from .kinematics import analyse_state, rigid_model
-from .linalg import expm
+from .linalg import expm_minus_identity
 from .scenario import ConstantLoad, RampTorque, Scenario, StepTorque, VehicleLoad, ViscousLoad
 from .schema import GROUND, Transmission
 from .topology import merge
@@ -198,6 +198,8 @@ class System:
             raise SolverError("a coordinate without inertia")
         self.K = T.T @ self.K_full @ T
         self.C = T.T @ self.C_full @ T
+        self.K_lin = T.T @ model.K_lin @ T  # without the backlash meshes: for the kernel's
+        self.C_lin = T.T @ model.C_lin @ T  # own right-hand side at contact changes
         minv = 1.0 / self.m_r
         self.A = np.block(
             [[np.zeros((n, n)), np.eye(n)], [-minv[:, None] * self.K, -minv[:, None] * self.C]]
@@ -243,47 +245,64 @@ class System:
         return W
 
     def steps(self, h: float) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-        """Φ, Γa, Γb and Γ1 (for the zero-order drag term) of a step h."""
+        """Φ − I, Γa, Γb and Γ1 (for the zero-order drag term) of a step h, in the balanced
+        variables (ω_s·θ, θ̇) of :meth:`levels`."""
         key = round(h, 15)
         if key not in self._steps:
             n2, n = 2 * self.n, self.n
+            w = self.balance
             Z = np.zeros((n2 + 2 * n, n2 + 2 * n))
             Z[:n2, :n2] = self.A * h
-            Z[:n2, n2 : n2 + n] = self.B * h
+            Z[:n, n:n2] *= w
+            Z[n:n2, :n] /= w
+            Z[n:n2, n2 : n2 + n] = self.B[n:] * h
             Z[n2 : n2 + n, n2 + n :] = np.eye(n)
-            E = expm(Z)
-            phi = E[:n2, :n2]
+            E = expm_minus_identity(Z)
+            phi1 = E[:n2, :n2]
             g1 = E[:n2, n2 : n2 + n]
             g2 = E[:n2, n2 + n :]
-            self._steps[key] = (phi, g1 - g2, g2, g1)
+            self._steps[key] = (phi1, g1 - g2, g2, g1)
         return self._steps[key]
+
+    @property
+    def balance(self) -> float:
+        """ω_s, the fastest undamped rate bound √max(K_ii/m_i): in (ω_s·θ, θ̇) the four
+        blocks of the step matrices are of one size, where in (θ, θ̇) they span 10¹⁰."""
+        return float(np.sqrt(max(np.max(np.diag(self.K) / self.m_r), 1.0)))
 
     def levels(self, count: int):
         """Step matrices for h, h/2, …, h/2^count, stacked for the compiled loop.
 
-        The bisection levels come from one matrix exponential at the finest step and
-        doubling: for forcing linear over the step, two steps of τ are one step of 2τ with
-        Φ₂ = Φ², Γa₂ = ΦΓa + (ΦΓb + Γa)/2, Γb₂ = Γb + (ΦΓb + Γa)/2, Γ1₂ = ΦΓ1 + Γ1.
+        They come from one matrix exponential at the finest step and doubling: for forcing
+        linear over the step, two steps of τ are one step of 2τ with Φ₂ = Φ²,
+        Γa₂ = ΦΓa + (ΦΓb + Γa)/2, Γb₂ = Γb + (ΦΓb + Γa)/2, Γ1₂ = ΦΓ1 + Γ1. The angles run to
+        hundreds of radians while the mesh deflections that matter are 10⁻⁷ rad, so the
+        doubling must not round: it runs on E = Φ − I (E₂ = 2E + E²), since Φ is I to within
+        10⁻⁵ at the finest steps, and in balanced variables (ω_s·θ, θ̇), where rounding in
+        the large stiffness entries would otherwise swamp the small angle entries.
         """
-        if getattr(self, "_levels", None) is None or self._levels[0].shape[0] != count + 1:
-            phi, ga, gb, g1 = self.steps(self.h / 2**count)
-            out = [(phi, ga, gb, g1)]
+        if self._levels is None or self._levels.shape[0] != count + 1:
+            e, ga, gb, g1 = self.steps(self.h / 2**count)
+            out = [(e, ga, gb, g1)]
             for _ in range(count):
-                mid = (phi @ gb + ga) / 2
-                phi, ga, gb, g1 = phi @ phi, phi @ ga + mid, gb + mid, phi @ g1 + g1
-                out.append((phi, ga, gb, g1))
+                mid = (e @ gb + gb + ga) / 2
+                e, ga, gb, g1 = 2 * e + e @ e, e @ ga + ga + mid, gb + mid, e @ g1 + 2 * g1
+                out.append((e, ga, gb, g1))
             out.reverse()
-            out[0] = self.steps(self.h)  # the main step straight from its own exponential:
-            # built up from a tiny step, its terms in h would keep only ~9 digits
+            n, w = self.n, self.balance
+            eye = np.eye(2 * n)
             col = self.drag_i
-            self._levels = (
-                np.ascontiguousarray([o[0] for o in out]),
-                np.ascontiguousarray([o[1] for o in out]),
-                np.ascontiguousarray([o[2] for o in out]),
-                np.ascontiguousarray(
-                    [o[3][:, col] if col >= 0 else np.zeros(2 * self.n) for o in out]
-                ),
-            )
+            steps = np.zeros((count + 1, 2 * n, 4 * n + 1))  # [Φ | Γa | Γb | Γ1 drag]
+            for k, (e, ga, gb, g1) in enumerate(out):
+                steps[k, :, : 2 * n] = e
+                steps[k, :, 2 * n : 3 * n] = ga
+                steps[k, :, 3 * n : 4 * n] = gb
+                if col >= 0:
+                    steps[k, :, 4 * n] = g1[:, col]
+            steps[:, :n] /= w  # back from the balanced variables (ω_s·θ, θ̇)
+            steps[:, :, :n] *= w
+            steps[:, :, : 2 * n] += eye
+            self._levels = steps
         return self._levels
 
     def lock_matrix(self) -> np.ndarray:
@@ -317,13 +336,14 @@ def _side(joins, key, a, b):
 
 class Bank:
     """The systems of one topology, one per backlash contact pattern met so far, stacked for
-    the compiled loop so it can switch pattern without coming back to Python."""
+    the compiled loop so it can switch pattern without coming back to Python. The stacks
+    grow by doubling, so adding the k-th system copies only its own matrices."""
 
     def __init__(self, levels: int):
         self.levels = levels
         self.systems: list[System] = []
         self.codes: dict[int, int] = {}
-        self._stack = None
+        self._stack: list[np.ndarray] = []
 
     @staticmethod
     def code(pattern) -> int:
@@ -331,29 +351,29 @@ class Bank:
 
     def add(self, sys: System) -> int:
         c = self.code(sys.pattern)
-        if c not in self.codes:
-            self.codes[c] = len(self.systems)
-            self.systems.append(sys)
-            self._stack = None
-        return self.codes[c]
+        if c in self.codes:
+            return self.codes[c]
+        k = len(self.systems)
+        self.codes[c] = k
+        self.systems.append(sys)
+        parts = (np.array(c), sys.levels(self.levels), sys.lock_matrix(), sys.C, sys.g_full,
+                 sys.K_full)  # fmt: skip
+        if not self._stack:
+            self._stack = [np.empty((4, *np.shape(a)), dtype=np.asarray(a).dtype) for a in parts]
+        elif k == len(self._stack[0]):
+            self._stack = [np.concatenate([a, np.empty_like(a)]) for a in self._stack]
+        for stack, a in zip(self._stack, parts):
+            stack[k] = a
+        return k
 
     def arrays(self, theta0: np.ndarray):
-        if self._stack is None:
-            lv = [sys.levels(self.levels) for sys in self.systems]
-            self._stack = (
-                np.array(list(self.codes), dtype=np.int64),
-                *(np.ascontiguousarray([v[i] for v in lv]) for i in range(4)),
-                np.array([sys.lock_matrix() for sys in self.systems]),
-                np.array([sys.C for sys in self.systems]),
-                np.array([sys.g_full for sys in self.systems]),
-                np.array([sys.K_full for sys in self.systems]),
-            )
-        codes, phis, gas, gbs, g1ds, lms, cmats, gs, ks = self._stack
+        k = len(self.systems)
+        codes, steps, lms, cmats, gs, ks = (a[:k] for a in self._stack)
         f0 = gs - ks @ theta0  # (S, n_full): constant spring forcing per pattern
         sys0 = self.systems[0]
         uconst = f0 @ sys0.T
         lconst = f0 @ sys0.W
-        return codes, phis, gas, gbs, g1ds, uconst, lms, lconst, cmats
+        return codes, steps, uconst, lms, lconst, cmats
 
 
 # --------------------------------------------------------------------------- results
@@ -419,6 +439,7 @@ class _Run:
         self.events: list[tuple[float, str, str]] = []
         self.segments: list[tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, str]] = []
         self.acc = np.zeros(5)
+        self.counts = np.zeros(2, dtype=np.int64)  # steps tried, contact changes
         self.marks: list[tuple[float, np.ndarray, float]] = []  # (t, acc, impacts) at stops
         self.impact = 0.0
         self.steps_taken = 0
@@ -718,6 +739,8 @@ class _Run:
                 sys.rb, model.Rb @ self.theta0, model.band, pattern,
                 sr, ssign, smask, l_drag, sys.drag_i, model.drag_c, self.h,
                 stride * unit, g0 * unit, rec_x, rec_p, self.acc, self.contact_levels,
+                sys.K_lin, sys.C_lin, -(model.K_lin @ self.theta0) @ sys.T, 1.0 / sys.m_r,
+                model.kb, model.cb, self.counts,
             )  # fmt: skip
             self.steps_taken += -(-(P - P0) // unit)
             rec_t += list((g0 + rec_p[:nrec]) * self.h)
@@ -814,7 +837,8 @@ class _Run:
         res = SimulationResult(
             t=t_out, bodies=list(model.names), theta=theta, omega=omega, engaged=engaged,
             events=self.events, phases=[], energy=energy,
-            stats={"steps": self.steps_taken, "systems": len(self.systems),
+            stats={"steps": self.steps_taken, "steps_tried": int(self.counts[0]),
+                   "contact_changes": int(self.counts[1]), "systems": len(self.systems),
                    "events": len(self.events), "wall_s": _time.perf_counter() - self.t0_wall},
             input=model.transmission.input, output=model.transmission.output,
         )  # fmt: skip
