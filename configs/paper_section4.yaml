@@ -17,7 +17,14 @@ notes:
 transmission: paper_underdrive.yaml
 duration: 25.0
 sample_rate: 1000
-step: 1.0e-4
+# Steps of 0.2 ms; near a mesh that may leave contact they are cut to 0.2 ms / 2^5 = 6.25 us
+# (a separation shorter than a step would be missed), and contact changes, slips and locks
+# are located to 0.2 ms / 2^10 = 0.2 us, where the step that holds one is split exactly.
+# Against a Radau run at rtol 1e-10 the speeds agree to 1.3e-4 of their peak over 0-3 s
+# (python benchmarks/bench_shift.py).
+step: 2.0e-4
+contact_refinement: 5
+event_resolution: 10
 initial_engaged: [C_ru2]
 torques:
   - {type: sine, body: su1, amplitude: 1.0, frequency: 0.4}

@@ -148,18 +148,16 @@ def _brief_contact(x, xn, n, rb, rb0, band, pattern, tau):
 
 @njit(cache=True)
 def _separation_level(x, n, rb, rb0, band, pattern, ddot, h, lev, top):
-    """The first level from ``lev`` (at most ``top``) whose step cannot take a mesh in
-    contact out of it: its margin beyond the band exceeds what its speed and (last step's)
-    acceleration cover in the step, |v|·τ + |a|·τ²/2."""
+    """The first level from ``lev`` (at most ``top``) whose step cannot take a mesh to the
+    edge of its backlash band, out of contact or into it: its margin to the edge exceeds
+    what its speed and (last step's) acceleration cover in the step, |v|·τ + |a|·τ²/2."""
     for j in range(rb.shape[0]):
-        if pattern[j] == 0:
-            continue
         d = rb0[j]
         v = 0.0
         for i in range(n):
             d += rb[j, i] * x[i]
             v += rb[j, i] * x[n + i]
-        margin = pattern[j] * d - band[j]
+        margin = pattern[j] * d - band[j] if pattern[j] != 0 else band[j] - abs(d)
         while lev < top:
             tau = h / (1 << lev)
             if margin >= abs(v) * tau + 0.5 * abs(ddot[j]) * tau * tau:
@@ -272,10 +270,10 @@ def run(
     """Advance from position P to P_end, in units of h/2^L from the first sample.
 
     ``s`` indexes the bank of step matrices of this topology, one per backlash contact
-    pattern (``codes``); level l is a step of h/2^l. Each step is the largest one aligned
-    with its own length (so the run keeps to the grid of h and meets every output time
-    exactly); a step that crosses an event is retried at half the length, which bisects it
-    down to h/2^L. A change of contact pattern whose system is in the bank is taken here;
+    pattern (``codes``); level l is a step of h/2^l. Each step is the largest one that does
+    not pass the next output time (so every output sample is an exact state); a step that
+    crosses an event is retried at half the length, which bisects it down to h/2^L, and
+    after an event the steps are whole again at once (the run keeps no grid of h). A change of contact pattern whose system is in the bank is taken here;
     anything else is returned to the caller with x just past it.
 
     Returns (status, position, bank index, records): status 0 at P_end, 1 for a slip or lock
@@ -315,9 +313,8 @@ def run(
     hunting = False
     while P < P_end:
         lev = floor
-        while lev < levels and (
-            P % (1 << (levels - lev)) != 0 or P + (1 << (levels - lev)) > P_end
-        ):
+        target = min(P_end, P + rec_every - (rec_offset + P) % rec_every)
+        while lev < levels and P + (1 << (levels - lev)) > target:
             lev += 1
         if lev < contact_levels:
             lev = _separation_level(x, n, rb, rb0, band, pattern, ddot, h, lev, contact_levels)
@@ -443,3 +440,25 @@ def _power(x, n, cmat, usrc, sr, scap, smask, drag_i, drag_c, out):
         out[4] += (1.0 - smask[j]) * loss
     if drag_i >= 0:
         out[3] = drag_c * abs(x[n + drag_i]) ** 3
+
+
+@njit(cache=True)
+def double(e, ga, gb, g1, out):
+    """The step matrices of every bisection level from those of the finest, by doubling:
+    out[k] = [Φ − I | Γa | Γb | Γ1] of the step 2^(L−k) times the finest (L = last level),
+    with E = Φ − I doubled as E₂ = 2E + E² (see ``System.levels``)."""
+    m, nu = ga.shape
+    e, ga, gb, g1 = e.copy(), ga.copy(), gb.copy(), g1.copy()
+    levels = out.shape[0] - 1
+    for k in range(levels, -1, -1):
+        out[k, :, :m] = e
+        out[k, :, m : m + nu] = ga
+        out[k, :, m + nu : m + 2 * nu] = gb
+        out[k, :, m + 2 * nu] = g1
+        if k == 0:
+            break
+        mid = (e @ gb + gb + ga) / 2
+        ga = e @ ga + ga + mid
+        gb = gb + mid
+        g1 = e @ g1 + 2 * g1
+        e = 2 * e + e @ e

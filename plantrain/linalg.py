@@ -66,6 +66,20 @@ _PADE13 = (
     40840800.0, 960960.0, 16380.0, 182.0, 1.0,
 )  # fmt: skip
 _THETA13 = 5.371920351148152
+# lower degrees, their coefficients and bounds θ_m (Higham 2005, Table 2.3 and eq. 2.10)
+_PADE = {
+    3: (120.0, 60.0, 12.0, 1.0),
+    5: (30240.0, 15120.0, 3360.0, 420.0, 30.0, 1.0),
+    7: (17297280.0, 8648640.0, 1995840.0, 277200.0, 25200.0, 1512.0, 56.0, 1.0),
+    9: (17643225600.0, 8821612800.0, 2075673600.0, 302702400.0, 30270240.0, 2162160.0,
+        110880.0, 3960.0, 90.0, 1.0),
+}  # fmt: skip
+_LOW_DEGREES = (
+    (3, 1.495585217958292e-2),
+    (5, 2.539398330063230e-1),
+    (7, 9.504178996162932e-1),
+    (9, 2.097847961257068e0),
+)
 
 
 def expm(A: np.ndarray) -> np.ndarray:
@@ -99,7 +113,21 @@ def expm_minus_identity(A: np.ndarray) -> np.ndarray:
     def d(P: np.ndarray, k: int) -> float:
         return float(np.abs(P).sum(axis=0).max()) ** (1.0 / k)
 
-    eta = min(max(d(A6, 6), d(A4 @ A4, 8)), max(d(A4 @ A4, 8), d(A4 @ A6, 10)))
+    # the lowest Padé degree whose bound on the power norms holds (Al-Mohy and Higham 2009,
+    # Algorithm 5.1); the shortest simulation steps need degree 5, not 13
+    eta = max(d(A4, 4), d(A6, 6))
+    for m, theta in _LOW_DEGREES:
+        if m == 7:
+            A8 = A4 @ A4
+            eta = max(d(A6, 6), d(A8, 8))
+        if eta <= theta:
+            b = _PADE[m]
+            powers = [eye, A2, A4, A6, A6 @ A2][: (m + 1) // 2]
+            U = A @ sum(b[2 * k + 1] * P for k, P in enumerate(powers))
+            V = sum(b[2 * k] * P for k, P in enumerate(powers))
+            return np.linalg.solve(V - U, 2.0 * U)
+    A8 = A4 @ A4
+    eta = min(max(d(A6, 6), d(A8, 8)), max(d(A8, 8), d(A4 @ A6, 10)))
     s = max(0, int(np.ceil(np.log2(eta / _THETA13)))) if eta > 0 else 0
     f = 2.0**-s
     A, A2, A4, A6 = A * f, A2 * f**2, A4 * f**4, A6 * f**6

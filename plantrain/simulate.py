@@ -175,74 +175,85 @@ def build_model(sc: Scenario, t: Transmission) -> Model:
 # --------------------------------------------------------------------------- systems
 
 
-class System:
-    """The linear system of one topology and backlash pattern, with its step matrices."""
+class Mode:
+    """What the backlash patterns of one topology share: the merge (T), the reduced
+    inertias and linear matrices, the backlash rows, and the lock weights."""
 
-    def __init__(self, model: Model, ideal: frozenset, locked: frozenset, pattern: tuple,
-                 h: float):  # fmt: skip
-        self.model = model
+    def __init__(self, model: Model, ideal: frozenset, locked: frozenset):
         g = model.graph
         extra = [(model.joints[k].a, model.joints[k].b) for k in locked]
         self.topo = merge(g, sorted(ideal), extra=extra)
-        T = self.topo.T
-        self.T = T
-        self.n = n = T.shape[1]
+        self.T = T = self.topo.T
+        self.n = T.shape[1]
+        self.m_r = T.T @ model.m
+        if np.any(self.m_r <= 0):
+            raise SolverError("a coordinate without inertia")
+        self.K_lin = T.T @ model.K_lin @ T  # without the backlash meshes: for the kernel's
+        self.C_lin = T.T @ model.C_lin @ T  # own right-hand side at contact changes
+        self.rb = model.Rb @ T
+        self.locked = sorted(locked)
+        # λ_e = W[:, e]ᵀ·F_full: the torque each locked joint carries, accelerations eliminated
+        self.W = _lock_weights(model, T, self.m_r, ideal, self.locked)
+        self.drag_i = -1
+        if model.drag_body is not None and model.drag_body in self.topo.index:
+            self.drag_i = self.topo.index[model.drag_body]
+
+
+def _lock_weights(model: Model, T: np.ndarray, m_r: np.ndarray, ideal, locked: list[str]):
+    """W with λ_e = W[:, e]ᵀ F_full for forces F_full (θ̈ eliminated): the torque joint e
+    applies to the bodies on its ``a`` side."""
+    names = model.names
+    W = np.zeros((len(names), len(locked)))
+    if not locked:
+        return W
+    g = model.graph
+    joins = [(lk.a, lk.b, None) for lk in edges_of(g, "link")]
+    joins += [
+        (e.a, e.b, None) for k in ("clutch", "brake") for e in edges_of(g, k) if e.id in ideal
+    ]
+    joins += [(model.joints[k].a, model.joints[k].b, k) for k in locked]
+    MT = model.m[:, None] * T
+    P = T @ (MT.T / m_r[:, None])  # T·M_r⁻¹·Tᵀ·M
+    for col, key in enumerate(locked):
+        side = _side(joins, key, model.joints[key].a, model.joints[key].b)
+        if side is None:
+            continue  # redundant: its torque is not determined; it never breaks away
+        s = np.zeros(len(names))
+        for body in side:
+            s[model.index[body]] = 1.0
+        W[:, col] = P.T @ s - s
+    return W
+
+
+class System:
+    """The linear system of one topology and backlash pattern, with its step matrices."""
+
+    def __init__(self, model: Model, mode: Mode, pattern: tuple, h: float):
+        self.model = model
+        self.mode = mode
+        self.topo, self.T, self.n, self.m_r = mode.topo, mode.T, mode.n, mode.m_r
+        self.K_lin, self.C_lin, self.rb = mode.K_lin, mode.C_lin, mode.rb
+        self.locked, self.W, self.drag_i = mode.locked, mode.W, mode.drag_i
+        n = self.n
         pat = np.array(pattern, dtype=float)
         contact = pat != 0
         Rc = model.Rb[contact]
         self.K_full = model.K_lin + (Rc.T * model.kb[contact]) @ Rc
         self.C_full = model.C_lin + (Rc.T * model.cb[contact]) @ Rc
         self.g_full = Rc.T @ (model.kb[contact] * pat[contact] * model.band[contact])
-        self.m_r = T.T @ model.m
-        if np.any(self.m_r <= 0):
-            raise SolverError("a coordinate without inertia")
-        self.K = T.T @ self.K_full @ T
-        self.C = T.T @ self.C_full @ T
-        self.K_lin = T.T @ model.K_lin @ T  # without the backlash meshes: for the kernel's
-        self.C_lin = T.T @ model.C_lin @ T  # own right-hand side at contact changes
+        rc = self.rb[contact]
+        self.K = self.K_lin + (rc.T * model.kb[contact]) @ rc
+        self.C = self.C_lin + (rc.T * model.cb[contact]) @ rc
         minv = 1.0 / self.m_r
         self.A = np.block(
             [[np.zeros((n, n)), np.eye(n)], [-minv[:, None] * self.K, -minv[:, None] * self.C]]
         )
         self.B = np.vstack([np.zeros((n, n)), np.diag(minv)])
-        self.rb = model.Rb @ T
         self.pattern = np.array(pattern, dtype=np.int64)
-        self.locked = sorted(locked)
         self._steps: dict[float, tuple] = {}
         self._levels = None
         self._lock = None
         self.h = h
-        # λ_e = W[:, e]ᵀ·F_full: the torque each locked joint carries, accelerations eliminated
-        self.W = self._lock_weights(ideal, locked)
-        self.drag_i = -1
-        if model.drag_body is not None and model.drag_body in self.topo.index:
-            self.drag_i = self.topo.index[model.drag_body]
-
-    def _lock_weights(self, ideal, locked) -> np.ndarray:
-        """W with λ_e = W[:, e]ᵀ F_full for forces F_full (θ̈ eliminated): the torque joint e
-        applies to the bodies on its ``a`` side."""
-        model = self.model
-        names = model.names
-        W = np.zeros((len(names), len(self.locked)))
-        if not self.locked:
-            return W
-        g = model.graph
-        joins = [(lk.a, lk.b, None) for lk in edges_of(g, "link")]
-        joins += [
-            (e.a, e.b, None) for k in ("clutch", "brake") for e in edges_of(g, k) if e.id in ideal
-        ]
-        joins += [(model.joints[k].a, model.joints[k].b, k) for k in locked]
-        MT = model.m[:, None] * self.T
-        P = self.T @ (MT.T / self.m_r[:, None])  # T·M_r⁻¹·Tᵀ·M
-        for col, key in enumerate(self.locked):
-            side = _side(joins, key, model.joints[key].a, model.joints[key].b)
-            if side is None:
-                continue  # redundant: its torque is not determined; it never breaks away
-            s = np.zeros(len(names))
-            for body in side:
-                s[model.index[body]] = 1.0
-            W[:, col] = P.T @ s - s
-        return W
 
     def steps(self, h: float) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         """Φ − I, Γa, Γb and Γ1 (for the zero-order drag term) of a step h, in the balanced
@@ -283,25 +294,13 @@ class System:
         """
         if self._levels is None or self._levels.shape[0] != count + 1:
             e, ga, gb, g1 = self.steps(self.h / 2**count)
-            out = [(e, ga, gb, g1)]
-            for _ in range(count):
-                mid = (e @ gb + gb + ga) / 2
-                e, ga, gb, g1 = 2 * e + e @ e, e @ ga + ga + mid, gb + mid, e @ g1 + 2 * g1
-                out.append((e, ga, gb, g1))
-            out.reverse()
             n, w = self.n, self.balance
-            eye = np.eye(2 * n)
-            col = self.drag_i
             steps = np.zeros((count + 1, 2 * n, 4 * n + 1))  # [Φ | Γa | Γb | Γ1 drag]
-            for k, (e, ga, gb, g1) in enumerate(out):
-                steps[k, :, : 2 * n] = e
-                steps[k, :, 2 * n : 3 * n] = ga
-                steps[k, :, 3 * n : 4 * n] = gb
-                if col >= 0:
-                    steps[k, :, 4 * n] = g1[:, col]
+            g1d = g1[:, self.drag_i] if self.drag_i >= 0 else np.zeros(2 * n)
+            _kernel.double(e, ga, gb, np.ascontiguousarray(g1d), steps)
             steps[:, :n] /= w  # back from the balanced variables (ω_s·θ, θ̇)
             steps[:, :, :n] *= w
-            steps[:, :, : 2 * n] += eye
+            steps[:, :, : 2 * n] += np.eye(2 * n)
             self._levels = steps
         return self._levels
 
@@ -432,6 +431,7 @@ class _Run:
         self.contact_levels = min(sc.contact_refinement, self.levels)
         self.systems: dict[tuple, System] = {}
         self.banks: dict[tuple, Bank] = {}
+        self.modes: dict[tuple, Mode] = {}
         self.ideal: frozenset = frozenset(sc.initial_engaged) & frozenset(model.ideal)
         self.locked: frozenset = frozenset()
         self.slip: dict[str, int] = {}
@@ -454,7 +454,9 @@ class _Run:
     def system(self, pattern) -> System:
         key = (self.ideal, self.locked, tuple(int(p) for p in pattern))
         if key not in self.systems:
-            sys = System(self.model, self.ideal, self.locked, key[2], self.h)
+            if key[:2] not in self.modes:
+                self.modes[key[:2]] = Mode(self.model, self.ideal, self.locked)
+            sys = System(self.model, self.modes[key[:2]], key[2], self.h)
             self.systems[key] = sys
             self.banks.setdefault(key[:2], Bank(self.levels)).add(sys)
         return self.systems[key]

@@ -63,18 +63,19 @@ def window(request, tmp_path_factory):
 
 
 def test_plantrain_matches_reference(window):
-    """Every body's speed within 3e-3 of the run's peak speed, at every sample of the window.
+    """Every body's speed within 1e-3 of the run's peak speed, at every sample of the window.
 
-    Measured at the default step (1e-4 s, contact refinement 4): 1.6e-3 of the peak at worst,
-    in the rattle after a break-away (the reversal window), the median error 1e-7 rad/s.
+    Measured with the file's settings (step 0.2 ms, contact refinement 5, event resolution
+    10): 7e-5 of the peak at worst, in the rattle after the break-away (reversal window),
+    5e-7 in the shift window.
     """
     name, t, w_pt, w_ref, bodies, peak = window
     err = np.abs(w_pt - w_ref)
-    worst, tol = float(err.max()), 3e-3 * peak
+    worst, tol = float(err.max()), 1e-3 * peak
     k, j = np.unravel_index(err.argmax(), err.shape)
     over = err.max(axis=1) > tol
     assert worst <= tol, (
-        f"{name}: max |ω_plantrain − ω_ref| = {worst:.4g} rad/s > {tol:.3g} (3e-3 × peak |ω|), "
+        f"{name}: max |ω_plantrain − ω_ref| = {worst:.4g} rad/s > {tol:.3g} (1e-3 × peak |ω|), "
         f"{bodies[j]} at t = {t[k]:.3f} s: {w_pt[k, j]:.5g} vs {w_ref[k, j]:.5g} rad/s; "
         f"{over.sum()} of {len(t)} samples over, the first at t = {t[over.argmax()]:.3f} s"
     )
