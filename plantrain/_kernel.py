@@ -13,6 +13,8 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
+from .linalg import expm_minus_identity
+
 
 @njit(cache=True)
 def region(delta: np.ndarray, band: np.ndarray, out: np.ndarray) -> None:
@@ -443,22 +445,61 @@ def _power(x, n, cmat, usrc, sr, scap, smask, drag_i, drag_c, out):
 
 
 @njit(cache=True)
-def double(e, ga, gb, g1, out):
-    """The step matrices of every bisection level from those of the finest, by doubling:
-    out[k] = [Φ − I | Γa | Γb | Γ1] of the step 2^(L−k) times the finest (L = last level),
-    with E = Φ − I doubled as E₂ = 2E + E² (see ``System.levels``)."""
-    m, nu = ga.shape
-    e, ga, gb, g1 = e.copy(), ga.copy(), gb.copy(), g1.copy()
-    levels = out.shape[0] - 1
-    for k in range(levels, -1, -1):
+def step_levels(K, C, minv, tau, count, drag_i):
+    """Step matrices of every bisection level, out[k] = [Φ | Γa | Γb | Γ1] of a step
+    2^(count−k)·τ, for ẍ-form M_r·q̈ + C·q̇ + K·q = u with u linear over the step (Γa, Γb
+    weigh its values at the two ends; Γ1 the drag torque, held, on coordinate drag_i).
+
+    One exponential at the finest step τ of the augmented matrix [[A, B, 0], [0, 0, I/τ],
+    [0, 0, 0]]·τ, then doubling: two steps of τ are one of 2τ with Φ₂ = Φ²,
+    Γa₂ = ΦΓa + (ΦΓb + Γa)/2, Γb₂ = Γb + (ΦΓb + Γa)/2, Γ1₂ = ΦΓ1 + Γ1. The angles run to
+    hundreds of radians while the mesh deflections that matter are 10⁻⁷ rad, so the doubling
+    must not round: it runs on E = Φ − I (E₂ = 2E + E²), Φ being I to within 10⁻⁵ at the
+    finest steps, and in balanced variables (ω_s·θ, θ̇) with ω_s = √max(K_ii/m_i), where the
+    four blocks are of one size; in (θ, θ̇) they span 10¹⁰, and rounding in the stiffness
+    entries would swamp the angle entries.
+    """
+    n = minv.size
+    m = 2 * n
+    w = 1.0
+    for i in range(n):
+        w = max(w, K[i, i] * minv[i])
+    w = np.sqrt(w)
+    Z = np.zeros((4 * n, 4 * n))
+    for i in range(n):
+        Z[i, n + i] = w * tau
+        Z[n + i, 2 * n + i] = minv[i] * tau
+        Z[2 * n + i, 3 * n + i] = 1.0
+        for j in range(n):
+            Z[n + i, j] = -minv[i] * K[i, j] * tau / w
+            Z[n + i, n + j] = -minv[i] * C[i, j] * tau
+    E = expm_minus_identity(Z)
+    e = np.ascontiguousarray(E[:m, :m])
+    g1 = np.ascontiguousarray(E[:m, m : m + n])
+    gb = np.ascontiguousarray(E[:m, m + n :])
+    ga = g1 - gb
+    gd = np.zeros(m)
+    if drag_i >= 0:
+        gd[:] = g1[:, drag_i]
+    out = np.zeros((count + 1, m, 2 * m + 1))
+    for k in range(count, -1, -1):
         out[k, :, :m] = e
-        out[k, :, m : m + nu] = ga
-        out[k, :, m + nu : m + 2 * nu] = gb
-        out[k, :, m + 2 * nu] = g1
+        out[k, :, m : m + n] = ga
+        out[k, :, m + n : 2 * m] = gb
+        out[k, :, 2 * m] = gd
         if k == 0:
             break
         mid = (e @ gb + gb + ga) / 2
         ga = e @ ga + ga + mid
         gb = gb + mid
-        g1 = e @ g1 + 2 * g1
+        gd = e @ gd + 2 * gd
         e = 2 * e + e @ e
+    for k in range(count + 1):  # back from the balanced variables, and Φ = I + E
+        for i in range(m):
+            for j in range(2 * m + 1):
+                if i < n:
+                    out[k, i, j] /= w
+                if j < n:
+                    out[k, i, j] *= w
+            out[k, i, i] += 1.0
+    return out

@@ -10,6 +10,7 @@ from fractions import Fraction
 
 import numpy as np
 import scipy.linalg
+from numba import njit
 
 
 def null_space(A: np.ndarray, n: int, rtol: float = 1e-10) -> np.ndarray:
@@ -58,38 +59,52 @@ def exact_null_space(rows: list[list[Fraction]], n: int) -> list[list[Fraction]]
     return basis
 
 
-# Padé(13) coefficients of the scaling-and-squaring matrix exponential (Higham, "The scaling
-# and squaring method for the matrix exponential revisited", SIAM J. Matrix Anal. Appl. 2005).
-_PADE13 = (
+# Padé coefficients b_0 … b_m of degrees 3, 5, 7, 9 and 13 with the bounds θ_m on the power
+# norms up to which each is exact in double precision (Higham, "The scaling and squaring
+# method for the matrix exponential revisited", SIAM J. Matrix Anal. Appl. 2005, Table 2.3).
+_B3 = np.array((120.0, 60.0, 12.0, 1.0))
+_B5 = np.array((30240.0, 15120.0, 3360.0, 420.0, 30.0, 1.0))
+_B7 = np.array((17297280.0, 8648640.0, 1995840.0, 277200.0, 25200.0, 1512.0, 56.0, 1.0))
+_B9 = np.array((17643225600.0, 8821612800.0, 2075673600.0, 302702400.0, 30270240.0,
+                2162160.0, 110880.0, 3960.0, 90.0, 1.0))  # fmt: skip
+_B13 = np.array((
     64764752532480000.0, 32382376266240000.0, 7771770303897600.0, 1187353796428800.0,
     129060195264000.0, 10559470521600.0, 670442572800.0, 33522128640.0, 1323241920.0,
     40840800.0, 960960.0, 16380.0, 182.0, 1.0,
+))  # fmt: skip
+_THETA3, _THETA5, _THETA7, _THETA9, _THETA13 = (
+    1.495585217958292e-2, 2.539398330063230e-1, 9.504178996162932e-1, 2.097847961257068e0,
+    5.371920351148152,
 )  # fmt: skip
-_THETA13 = 5.371920351148152
-# lower degrees, their coefficients and bounds θ_m (Higham 2005, Table 2.3 and eq. 2.10)
-_PADE = {
-    3: (120.0, 60.0, 12.0, 1.0),
-    5: (30240.0, 15120.0, 3360.0, 420.0, 30.0, 1.0),
-    7: (17297280.0, 8648640.0, 1995840.0, 277200.0, 25200.0, 1512.0, 56.0, 1.0),
-    9: (17643225600.0, 8821612800.0, 2075673600.0, 302702400.0, 30270240.0, 2162160.0,
-        110880.0, 3960.0, 90.0, 1.0),
-}  # fmt: skip
-_LOW_DEGREES = (
-    (3, 1.495585217958292e-2),
-    (5, 2.539398330063230e-1),
-    (7, 9.504178996162932e-1),
-    (9, 2.097847961257068e0),
-)
 
 
 def expm(A: np.ndarray) -> np.ndarray:
-    """Matrix exponential by Padé(13) with scaling and squaring (see :func:`expm_minus_identity`)."""
-    return np.eye(A.shape[0]) + expm_minus_identity(A)
+    """Matrix exponential by Padé approximation with scaling and squaring (see
+    :func:`expm_minus_identity`)."""
+    return np.eye(A.shape[0]) + expm_minus_identity(np.ascontiguousarray(A, dtype=float))
 
 
+@njit(cache=True)
+def _power_norm(P: np.ndarray, k: int) -> float:
+    return np.max(np.sum(np.abs(P), axis=0)) ** (1.0 / k)
+
+
+@njit(cache=True)
+def _pade_odd_even(A, powers, b):
+    """U = A·Σ b_{2k+1} A^{2k}, V = Σ b_{2k} A^{2k} over the even powers given."""
+    U = np.zeros_like(A)
+    V = np.zeros_like(A)
+    for k in range(len(powers)):
+        U += b[2 * k + 1] * powers[k]
+        V += b[2 * k] * powers[k]
+    return A @ U, V
+
+
+@njit(cache=True)
 def expm_minus_identity(A: np.ndarray) -> np.ndarray:
     """exp(A) − I, accurate to working precision in its own magnitude even where exp(A) is
-    close to I; by Padé(13) with scaling and squaring.
+    close to I; by Padé approximation with scaling and squaring (compiled: the simulation
+    needs one per linear system it meets).
 
     A short step's exponential is I + E with E small: stored as I + E it keeps only the
     digits of E that survive next to 1, and every squaring doubles that rounding. Here the
@@ -97,45 +112,43 @@ def expm_minus_identity(A: np.ndarray) -> np.ndarray:
     E ← 2E + E², so E keeps its relative precision however small the step (the simulation
     builds its bisection steps, down to 10⁻¹⁰ s, this way).
 
-    The scaling uses the norms of powers of A, ‖A^k‖^(1/k) (Al-Mohy and Higham, "A new
-    scaling and squaring algorithm for the matrix exponential", 2009), not ‖A‖: the step
-    matrices here are badly scaled (speeds against angles, entries 1 and 10^10), where
-    ‖A‖ would call for many more squarings and lose digits to them. ``scipy.linalg.expm``
-    spends milliseconds on its norm estimates for these small matrices, this a fraction of
-    one.
+    The degree and the scaling follow the norms of powers of A, ‖A^k‖^(1/k) (Al-Mohy and
+    Higham, "A new scaling and squaring algorithm for the matrix exponential", 2009,
+    Algorithm 5.1), not ‖A‖: the step matrices here are badly scaled, where ‖A‖ would call
+    for higher degrees and more squarings and lose digits to them. The shortest steps take
+    degree 5, not 13.
     """
     n = A.shape[0]
     eye = np.eye(n)
     A2 = A @ A
     A4 = A2 @ A2
     A6 = A2 @ A4
-
-    def d(P: np.ndarray, k: int) -> float:
-        return float(np.abs(P).sum(axis=0).max()) ** (1.0 / k)
-
-    # the lowest Padé degree whose bound on the power norms holds (Al-Mohy and Higham 2009,
-    # Algorithm 5.1); the shortest simulation steps need degree 5, not 13
-    eta = max(d(A4, 4), d(A6, 6))
-    for m, theta in _LOW_DEGREES:
-        if m == 7:
-            A8 = A4 @ A4
-            eta = max(d(A6, 6), d(A8, 8))
-        if eta <= theta:
-            b = _PADE[m]
-            powers = [eye, A2, A4, A6, A6 @ A2][: (m + 1) // 2]
-            U = A @ sum(b[2 * k + 1] * P for k, P in enumerate(powers))
-            V = sum(b[2 * k] * P for k, P in enumerate(powers))
-            return np.linalg.solve(V - U, 2.0 * U)
-    A8 = A4 @ A4
-    eta = min(max(d(A6, 6), d(A8, 8)), max(d(A8, 8), d(A4 @ A6, 10)))
-    s = max(0, int(np.ceil(np.log2(eta / _THETA13)))) if eta > 0 else 0
-    f = 2.0**-s
-    A, A2, A4, A6 = A * f, A2 * f**2, A4 * f**4, A6 * f**6
-    b = _PADE13
-    U = A @ (A6 @ (b[13] * A6 + b[11] * A4 + b[9] * A2) + b[7] * A6 + b[5] * A4 + b[3] * A2
-             + b[1] * eye)  # fmt: skip
-    V = A6 @ (b[12] * A6 + b[10] * A4 + b[8] * A2) + b[6] * A6 + b[4] * A4 + b[2] * A2 + b[0] * eye
-    E = np.linalg.solve(V - U, 2.0 * U)
+    d6 = _power_norm(A6, 6)
+    eta = max(_power_norm(A4, 4), d6)
+    s = 0
+    if eta <= _THETA3:
+        U, V = _pade_odd_even(A, (eye, A2), _B3)
+    elif eta <= _THETA5:
+        U, V = _pade_odd_even(A, (eye, A2, A4), _B5)
+    else:
+        A8 = A4 @ A4
+        d8 = _power_norm(A8, 8)
+        eta = max(d6, d8)
+        if eta <= _THETA7:
+            U, V = _pade_odd_even(A, (eye, A2, A4, A6), _B7)
+        elif eta <= _THETA9:
+            U, V = _pade_odd_even(A, (eye, A2, A4, A6, A8), _B9)
+        else:
+            eta = min(eta, max(d8, _power_norm(A4 @ A6, 10)))
+            s = max(0, int(np.ceil(np.log2(eta / _THETA13))))
+            f = 2.0**-s
+            A, A2, A4, A6 = A * f, A2 * f**2, A4 * f**4, A6 * f**6
+            b = _B13
+            U = A @ (A6 @ (b[13] * A6 + b[11] * A4 + b[9] * A2) + b[7] * A6 + b[5] * A4
+                     + b[3] * A2 + b[1] * eye)  # fmt: skip
+            V = (A6 @ (b[12] * A6 + b[10] * A4 + b[8] * A2) + b[6] * A6 + b[4] * A4
+                 + b[2] * A2 + b[0] * eye)  # fmt: skip
+    E = np.ascontiguousarray(np.linalg.solve(V - U, 2.0 * U))
     for _ in range(s):
         E = 2.0 * E + E @ E
     return E

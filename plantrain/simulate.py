@@ -29,7 +29,6 @@ from .assembly import assemble
 from .errors import SolverError
 from .graph import build_graph, coordinates_of, edges_of
 from .kinematics import analyse_state, rigid_model
-from .linalg import expm_minus_identity
 from .scenario import ConstantLoad, RampTorque, Scenario, StepTorque, VehicleLoad, ViscousLoad
 from .schema import GROUND, Transmission
 from .topology import merge
@@ -234,7 +233,6 @@ class System:
         self.topo, self.T, self.n, self.m_r = mode.topo, mode.T, mode.n, mode.m_r
         self.K_lin, self.C_lin, self.rb = mode.K_lin, mode.C_lin, mode.rb
         self.locked, self.W, self.drag_i = mode.locked, mode.W, mode.drag_i
-        n = self.n
         pat = np.array(pattern, dtype=float)
         contact = pat != 0
         Rc = model.Rb[contact]
@@ -244,64 +242,20 @@ class System:
         rc = self.rb[contact]
         self.K = self.K_lin + (rc.T * model.kb[contact]) @ rc
         self.C = self.C_lin + (rc.T * model.cb[contact]) @ rc
-        minv = 1.0 / self.m_r
-        self.A = np.block(
-            [[np.zeros((n, n)), np.eye(n)], [-minv[:, None] * self.K, -minv[:, None] * self.C]]
-        )
-        self.B = np.vstack([np.zeros((n, n)), np.diag(minv)])
         self.pattern = np.array(pattern, dtype=np.int64)
         self._steps: dict[float, tuple] = {}
         self._levels = None
         self._lock = None
         self.h = h
 
-    def steps(self, h: float) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-        """Φ − I, Γa, Γb and Γ1 (for the zero-order drag term) of a step h, in the balanced
-        variables (ω_s·θ, θ̇) of :meth:`levels`."""
-        key = round(h, 15)
-        if key not in self._steps:
-            n2, n = 2 * self.n, self.n
-            w = self.balance
-            Z = np.zeros((n2 + 2 * n, n2 + 2 * n))
-            Z[:n2, :n2] = self.A * h
-            Z[:n, n:n2] *= w
-            Z[n:n2, :n] /= w
-            Z[n:n2, n2 : n2 + n] = self.B[n:] * h
-            Z[n2 : n2 + n, n2 + n :] = np.eye(n)
-            E = expm_minus_identity(Z)
-            phi1 = E[:n2, :n2]
-            g1 = E[:n2, n2 : n2 + n]
-            g2 = E[:n2, n2 + n :]
-            self._steps[key] = (phi1, g1 - g2, g2, g1)
-        return self._steps[key]
-
-    @property
-    def balance(self) -> float:
-        """ω_s, the fastest undamped rate bound √max(K_ii/m_i): in (ω_s·θ, θ̇) the four
-        blocks of the step matrices are of one size, where in (θ, θ̇) they span 10¹⁰."""
-        return float(np.sqrt(max(np.max(np.diag(self.K) / self.m_r), 1.0)))
-
-    def levels(self, count: int):
-        """Step matrices for h, h/2, …, h/2^count, stacked for the compiled loop.
-
-        They come from one matrix exponential at the finest step and doubling: for forcing
-        linear over the step, two steps of τ are one step of 2τ with Φ₂ = Φ²,
-        Γa₂ = ΦΓa + (ΦΓb + Γa)/2, Γb₂ = Γb + (ΦΓb + Γa)/2, Γ1₂ = ΦΓ1 + Γ1. The angles run to
-        hundreds of radians while the mesh deflections that matter are 10⁻⁷ rad, so the
-        doubling must not round: it runs on E = Φ − I (E₂ = 2E + E²), since Φ is I to within
-        10⁻⁵ at the finest steps, and in balanced variables (ω_s·θ, θ̇), where rounding in
-        the large stiffness entries would otherwise swamp the small angle entries.
-        """
+    def levels(self, count: int) -> np.ndarray:
+        """Step matrices [Φ | Γa | Γb | Γ1] for h, h/2, …, h/2^count, stacked for the
+        compiled loop (``_kernel.step_levels``: one exponential at the finest step, then
+        doubling in balanced variables)."""
         if self._levels is None or self._levels.shape[0] != count + 1:
-            e, ga, gb, g1 = self.steps(self.h / 2**count)
-            n, w = self.n, self.balance
-            steps = np.zeros((count + 1, 2 * n, 4 * n + 1))  # [Φ | Γa | Γb | Γ1 drag]
-            g1d = g1[:, self.drag_i] if self.drag_i >= 0 else np.zeros(2 * n)
-            _kernel.double(e, ga, gb, np.ascontiguousarray(g1d), steps)
-            steps[:, :n] /= w  # back from the balanced variables (ω_s·θ, θ̇)
-            steps[:, :, :n] *= w
-            steps[:, :, : 2 * n] += np.eye(2 * n)
-            self._levels = steps
+            self._levels = _kernel.step_levels(
+                self.K, self.C, 1.0 / self.m_r, self.h / 2**count, count, self.drag_i
+            )
         return self._levels
 
     def lock_matrix(self) -> np.ndarray:
