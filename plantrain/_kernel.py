@@ -198,11 +198,11 @@ def _rhs(x, frac, u0, u1, d, n, kr, cr, c0, minv, rb, rb0, kb, cb, band, pattern
 
 @njit(cache=True)
 def _rk4(x, a, b, tau, u0, u1, d, n, kr, cr, c0, minv, rb, rb0, kb, cb, band, pattern,
-         drag_i):  # fmt: skip
+         drag_i, work):  # fmt: skip
     """x advanced in place over fractions [a, b] of a step of length tau, by classical RK4:
     the event steps are so short (ω·τ ≲ 10⁻²) that one RK4 step is exact to rounding."""
+    k1, k2, k3, k4, y = work[0], work[1], work[2], work[3], work[4]
     m = x.size
-    k1, k2, k3, k4, y = (np.empty(m), np.empty(m), np.empty(m), np.empty(m), np.empty(m))
     dt = (b - a) * tau
     _rhs(x, a, u0, u1, d, n, kr, cr, c0, minv, rb, rb0, kb, cb, band, pattern, drag_i, k1)
     for i in range(m):
@@ -313,9 +313,11 @@ def run(
     ddot = np.zeros(nb)  # mesh deflection accelerations over the last step
     floor = 0
     hunting = False
+    work = np.empty((5, 2 * n))  # RK4 stages for the split of event steps
+    next_rec = P + rec_every - (rec_offset + P) % rec_every  # the next output time
     while P < P_end:
         lev = floor
-        target = min(P_end, P + rec_every - (rec_offset + P) % rec_every)
+        target = min(P_end, next_rec)
         while lev < levels and P + (1 << (levels - lev)) > target:
             lev += 1
         if lev < contact_levels:
@@ -348,9 +350,9 @@ def run(
                 for i in range(2 * n):
                     xn[i] = x[i]
                 _rk4(xn, 0.0, r, span * h, u0, u1, d, n, kr, cr, c0, minv, rb, rb0, kb, cb,
-                     band, pattern, drag_i)  # fmt: skip
+                     band, pattern, drag_i, work)  # fmt: skip
                 _rk4(xn, r, 1.0, span * h, u0, u1, d, n, kr, cr, c0, minv, rb, rb0, kb, cb,
-                     band, now, drag_i)  # fmt: skip
+                     band, now, drag_i, work)  # fmt: skip
         _interp(usrc, p + span, us)
         _interp(scap, p + span, sc)
         _power(xn, n, cmats[s], us, sr, sc, smask, drag_i, drag_c, qw)
@@ -372,7 +374,8 @@ def run(
         floor = min(lev + 1, levels) if hunting and not crossed else 0
         if crossed:
             hunting = False
-        if (rec_offset + P) % rec_every == 0:
+        if P == next_rec:
+            next_rec += rec_every
             for i in range(2 * n):
                 rec_x[nrec, i] = x[i]
             rec_p[nrec] = P / unit

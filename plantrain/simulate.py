@@ -290,7 +290,7 @@ def _side(joins, key, a, b):
 class Bank:
     """The systems of one topology, one per backlash contact pattern met so far, stacked for
     the compiled loop so it can switch pattern without coming back to Python. The stacks
-    grow by doubling, so adding the k-th system copies only its own matrices."""
+    grow by doubling, so adding a system mostly copies only its own matrices."""
 
     def __init__(self, levels: int):
         self.levels = levels
@@ -311,8 +311,8 @@ class Bank:
         self.systems.append(sys)
         parts = (np.array(c), sys.levels(self.levels), sys.lock_matrix(), sys.C, sys.g_full,
                  sys.K_full)  # fmt: skip
-        if not self._stack:
-            self._stack = [np.empty((4, *np.shape(a)), dtype=np.asarray(a).dtype) for a in parts]
+        if not self._stack:  # room for 64 patterns; untouched memory costs no pages
+            self._stack = [np.empty((64, *np.shape(a)), dtype=np.asarray(a).dtype) for a in parts]
         elif k == len(self._stack[0]):
             self._stack = [np.concatenate([a, np.empty_like(a)]) for a in self._stack]
         for stack, a in zip(self._stack, parts):
