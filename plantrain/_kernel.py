@@ -220,14 +220,17 @@ def _rk4(x, a, b, tau, u0, u1, d, n, kr, cr, c0, minv, rb, rb0, kb, cb, band, pa
 
 
 @njit(cache=True)
-def _crossing(x, xn, n, rb, rb0, band, old, new, tau):
-    """The fraction of the step where the first mesh that changed region meets its band
-    edge, from the Hermite cubic through δ and δ' at the step's ends (Newton from the
-    linear guess); -1 when no mesh changed (a slip or lock event)."""
-    first = 2.0
+def _crossings(x, xn, n, rb, rb0, band, old, new, tau, r):
+    """For each mesh that changed region over the step, the fraction of the step where it
+    meets its band edge, from the Hermite cubic through δ and δ' at the step's ends (Newton
+    from the linear guess); 2 for the others. Returns how many changed (0: a slip or lock
+    event)."""
+    count = 0
     for j in range(rb.shape[0]):
+        r[j] = 2.0
         if new[j] == old[j]:
             continue
+        count += 1
         edge = (new[j] if old[j] == 0 else old[j]) * band[j]
         da = rb0[j]
         db = rb0[j]
@@ -239,24 +242,24 @@ def _crossing(x, xn, n, rb, rb0, band, old, new, tau):
             va += rb[j, i] * x[n + i]
             vb += rb[j, i] * xn[n + i]
         ma, mb = va * tau, vb * tau
-        r = (edge - da) / (db - da) if db != da else 0.5
-        r = min(max(r, 0.0), 1.0)
+        s = (edge - da) / (db - da) if db != da else 0.5
+        s = min(max(s, 0.0), 1.0)
         for _ in range(4):
-            h00 = 2 * r**3 - 3 * r**2 + 1
-            h10 = r**3 - 2 * r**2 + r
-            h01 = -2 * r**3 + 3 * r**2
-            h11 = r**3 - r**2
+            h00 = 2 * s**3 - 3 * s**2 + 1
+            h10 = s**3 - 2 * s**2 + s
+            h01 = -2 * s**3 + 3 * s**2
+            h11 = s**3 - s**2
             g = h00 * da + h10 * ma + h01 * db + h11 * mb - edge
             dg = (
-                (6 * r**2 - 6 * r) * (da - db)
-                + (3 * r**2 - 4 * r + 1) * ma
-                + (3 * r**2 - 2 * r) * mb
+                (6 * s**2 - 6 * s) * (da - db)
+                + (3 * s**2 - 4 * s + 1) * ma
+                + (3 * s**2 - 2 * s) * mb
             )
             if dg == 0.0:
                 break
-            r = min(max(r - g / dg, 0.0), 1.0)
-        first = min(first, r)
-    return first if first <= 1.0 else -1.0
+            s = min(max(s - g / dg, 0.0), 1.0)
+        r[j] = s
+    return count
 
 
 @njit(cache=True)
@@ -314,6 +317,8 @@ def run(
     floor = 0
     hunting = False
     work = np.empty((5, 2 * n))  # RK4 stages for the split of event steps
+    cross = np.empty(nb)  # where in an event step each mesh changes region
+    cur = np.empty(nb, dtype=np.int64)  # the contact pattern along it
     next_rec = P + rec_every - (rec_offset + P) % rec_every  # the next output time
     while P < P_end:
         lev = floor
@@ -338,21 +343,28 @@ def run(
             floor = lev + 1  # retry from the same point with half the step
             hunting = True
             continue
-        if crossed:
-            # the finest step holds a contact change: redo it exactly, the old pattern up
-            # to the crossing and the new one after it, so the event time is not rounded
-            # to the step (the mesh damping force jumps there)
-            r = _crossing(x, xn, n, rb, rb0, band, pattern, now, span * h)
-            if r >= 0.0:
-                counts[1] += 1
-                _interp(U, p, u0)
-                _interp(U, p + span, u1)
-                for i in range(2 * n):
-                    xn[i] = x[i]
-                _rk4(xn, 0.0, r, span * h, u0, u1, d, n, kr, cr, c0, minv, rb, rb0, kb, cb,
-                     band, pattern, drag_i, work)  # fmt: skip
-                _rk4(xn, r, 1.0, span * h, u0, u1, d, n, kr, cr, c0, minv, rb, rb0, kb, cb,
-                     band, now, drag_i, work)  # fmt: skip
+        # the finest step holds a contact change: redo it exactly, the old pattern up to
+        # the crossing and the new one after it (several meshes in turn), so the event
+        # time is not rounded to the step (the mesh damping force jumps there)
+        if crossed and _crossings(x, xn, n, rb, rb0, band, pattern, now, span * h, cross) > 0:
+            counts[1] += 1
+            _interp(U, p, u0)
+            _interp(U, p + span, u1)
+            for i in range(2 * n):
+                xn[i] = x[i]
+            for j in range(nb):
+                cur[j] = pattern[j]
+            a = 0.0
+            while True:  # each changed mesh switches at its own crossing, in order
+                j = np.argmin(cross)
+                b = min(cross[j], 1.0)
+                _rk4(xn, a, b, span * h, u0, u1, d, n, kr, cr, c0, minv, rb, rb0, kb, cb,
+                     band, cur, drag_i, work)  # fmt: skip
+                if cross[j] > 1.0:
+                    break
+                cur[j] = now[j]
+                cross[j] = 2.0
+                a = b
         _interp(usrc, p + span, us)
         _interp(scap, p + span, sc)
         _power(xn, n, cmats[s], us, sr, sc, smask, drag_i, drag_c, qw)
