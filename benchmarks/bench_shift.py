@@ -1,18 +1,27 @@
 """The paper's Section IV run (configs/paper_section4.yaml) through plantrain, checked against
 the independent solve_ivp integrator (plantrain.reference):
 
-(a) the full 25 s run: wall time (median of 3 after a warm-up that loads numba), steps, events;
-(b) its speed error against a tight-tolerance reference (Radau, rtol 1e-8) over the first 3 s
-    (the full 25 s would take the reference several minutes);
+(a) the full 25 s run: wall time (median of 5 after a warm-up that loads numba), steps,
+    contact changes, events;
+(b) its speed error against a tight-tolerance reference (Radau, rtol 1e-10) over the first
+    3 s, with the spread of the reference itself (rtol 1e-8 against 1e-10) to show what
+    "tight" buys; with --full, the whole 25 s against Radau at rtol 1e-9 (about 4 minutes);
 (c) the 1 s around the shift, 12.0–13.0 s, from the same state: solve_ivp Radau with the
     analytic Jacobian at rtol 1e-6 against plantrain, wall times and ratio;
-(d) the default step against a run at h = 5e-6 over the full 25 s.
+(d) the file's settings against a run with every accuracy control tighter (step 0.1 ms,
+    contact refinement 7, event resolution 14) over the full 25 s.
 
-    python benchmarks/bench_shift.py
+Speeds sampled inside a gear impact (the tooth contacts of the rattle last ~30 µs and change
+a planet's speed by up to 0.2 rad/s) depend on the impact's timing to the microsecond, and
+so differ between any two integrators more than the motion does; the speed from the angles
+over each output interval (Δθ/Δt, what an encoder reads) does not. Both are printed.
+
+    python benchmarks/bench_shift.py [--full]
 """
 
 from __future__ import annotations
 
+import sys
 import time
 from pathlib import Path
 
@@ -75,43 +84,65 @@ def _worst(err: np.ndarray, t: np.ndarray, bodies: list[str]) -> str:
     return f"{err.max():.4g} rad/s ({bodies[j]} at t = {t[k]:.3f} s)"
 
 
+def _compare(label: str, r, ref, span: tuple[float, float]) -> None:
+    """Speed errors of run ``r`` against ``ref`` over ``span``, relative to the peak speed."""
+    sel = (r.t >= span[0] - 1e-9) & (r.t <= span[1] + 1e-9)
+    err = np.abs(r.omega[sel] - ref.omega)
+    peak = float(np.abs(ref.omega).max())
+    per_sample = err.max(axis=1) / peak
+    dt = np.diff(ref.t)[:, None]
+    enc = np.abs(np.diff(r.theta[sel], axis=0) / dt - np.diff(ref.theta, axis=0) / dt)
+    print(
+        f"{label}: max {err.max() / peak:.2e} of peak |ω| {peak:.4g} rad/s, "
+        f"{_worst(err, ref.t, r.bodies)}; 99.9th percentile {np.quantile(per_sample, 0.999):.2e}, "
+        f"median {np.median(per_sample):.1e}; {(per_sample > 1e-3).sum()} of {len(ref.t)} "
+        f"samples over 1e-3; speeds from angles (Δθ/Δt): max {enc.max() / peak:.2e}"
+    )
+
+
 def main() -> None:
+    full = "--full" in sys.argv[1:]
     sc, tr = load_scenario(ROOT / "configs" / "paper_section4.yaml")
     base = baseline()
     print(f"baseline (100 × eigh 16×16): {base * 1e3:.2f} ms")
 
     # (a) the full run
     runs = []
-    wall = median_time(lambda: runs.append(simulate(sc, tr)), repeat=3)
+    wall = median_time(lambda: runs.append(simulate(sc, tr)), repeat=5)
     r = runs[-1]
-    report("(a) plantrain, Section IV, 25 s", wall, base)
+    report("(a) plantrain, Section IV, 25 s", wall, base, target=0.5)
     kinds = {}
     for _, kind, _ in r.events:
         kinds[kind] = kinds.get(kind, 0) + 1
+    st = r.stats
     print(
-        f"    steps {r.stats['steps']}, events {r.stats['events']} "
-        f"({', '.join(f'{n} {k}' for k, n in kinds.items())}), systems {r.stats['systems']}, "
-        f"peak |ω| {np.abs(r.omega).max():.4g} rad/s"
+        f"    step {sc.step:g} s: {st['steps']} steps of it, {st['steps_tried']} steps tried "
+        f"(with bisection and refinement), {st['contact_changes']} contact changes, "
+        f"events {st['events']} ({', '.join(f'{n} {k}' for k, n in kinds.items())}), "
+        f"{st['systems']} linear systems"
     )
 
-    # (b) its error against a tight reference over CHECK_SPAN
-    t0, t1 = CHECK_SPAN
-    w0 = time.perf_counter()
-    ref = reference_solve(sc, tr, CHECK_SPAN, rtol=1e-8)
-    w_ref = time.perf_counter() - w0
-    sel = (r.t >= t0 - 1e-9) & (r.t <= t1 + 1e-9)
-    err = np.abs(r.omega[sel] - ref.omega)
-    peak = np.abs(ref.omega).max()
-    over = err.max(axis=1) > 1e-3 * peak
-    print(
-        f"(b) max speed error of the 25 s run against Radau rtol 1e-8 over {t0:g}–{t1:g} s only "
-        f"(the reference takes minutes for 25 s): {_worst(err, ref.t, r.bodies)}"
-    )
-    print(
-        f"    = {err.max() / peak:.2e} × peak |ω| {peak:.4g} rad/s; {over.sum()} of {len(ref.t)} "
-        f"samples over 1e-3 × peak; median error {np.median(err.max(axis=1)):.2g} rad/s; "
-        f"reference {w_ref:.1f} s wall, {ref.stats['steps']} steps, {ref.stats['phases']} phases"
-    )
+    # (b) its error against a tight reference
+    if full:
+        w0 = time.perf_counter()
+        ref = reference_solve(sc, tr, (0.0, sc.duration), rtol=1e-9)
+        print(f"    reference over 0–{sc.duration:g} s: {time.perf_counter() - w0:.0f} s wall")
+        _compare(f"(b) the 25 s run against Radau rtol 1e-9, 0–{sc.duration:g} s", r, ref,
+                 (0.0, sc.duration))  # fmt: skip
+    else:
+        refs = {}
+        for rtol in (1e-8, 1e-10):
+            w0 = time.perf_counter()
+            refs[rtol] = reference_solve(sc, tr, CHECK_SPAN, rtol=rtol)
+            print(
+                f"    reference rtol {rtol:g} over {CHECK_SPAN[0]:g}–{CHECK_SPAN[1]:g} s: "
+                f"{time.perf_counter() - w0:.1f} s wall, {refs[rtol].stats['steps']} steps"
+            )
+        _compare(f"(b) the 25 s run against Radau rtol 1e-10, {CHECK_SPAN[0]:g}–{CHECK_SPAN[1]:g} s",
+                 r, refs[1e-10], CHECK_SPAN)  # fmt: skip
+        spread = np.abs(refs[1e-8].omega - refs[1e-10].omega).max()
+        peak = float(np.abs(refs[1e-10].omega).max())
+        print(f"    Radau rtol 1e-8 against 1e-10: max {spread / peak:.2e} of peak")
 
     # (c) the window around the shift from the same state
     t0, t1 = WINDOW
@@ -120,29 +151,33 @@ def main() -> None:
     t_ref = median_time(
         lambda: refs.append(reference_solve(sc, tr, WINDOW, rtol=1e-6, initial=start)), repeat=3
     )
-    t_pt = median_time(lambda: wins.append(plantrain_window(sc, tr, start, t0, t1)), repeat=3)
+    t_pt = median_time(lambda: wins.append(plantrain_window(sc, tr, start, t0, t1)), repeat=5)
     ref, win = refs[-1], wins[-1]
     report(f"(c) solve_ivp Radau rtol 1e-6, jac, {t0:g}–{t1:g} s", t_ref, base)
     print(
         f"    {ref.stats['steps']} steps, {ref.stats['phases']} phases, {ref.stats['nfev']} f-evals"
     )
     report(f"(c) plantrain, {t0:g}–{t1:g} s, same state", t_pt, base)
-    print(f"    {win.stats['steps']} steps, {win.stats['events']} events")
+    print(
+        f"    {win.stats['steps']} steps, {win.stats['steps_tried']} tried, "
+        f"{win.stats['contact_changes']} contact changes, {win.stats['systems']} linear systems"
+    )
     err = np.abs(win.omega - ref.omega)
     print(
-        f"    Radau / plantrain wall time: {t_ref / t_pt:.1f}; "
+        f"    Radau / plantrain wall time: {t_ref / t_pt:.1f} (target 100); "
         f"max |Δω| between the two: {_worst(err, ref.t, win.bodies)}"
     )
 
-    # (d) self-convergence over the whole run: the default step against h = 5e-6
-    fine = simulate(sc.model_copy(update={"step": 5e-6, "contact_refinement": 6}), tr)
-    default = simulate(sc, tr)
-    gap = np.abs(default.omega - fine.omega).max(axis=1)
-    peak = float(np.abs(fine.omega).max())
+    # (d) the file's settings against tighter ones
+    tight = simulate(
+        sc.model_copy(update={"step": 1e-4, "contact_refinement": 7, "event_resolution": 14}), tr
+    )
+    gap = np.abs(r.omega - tight.omega).max(axis=1)
+    peak = float(np.abs(tight.omega).max())
     print(
-        f"(d) default step against h = 5e-6 over 25 s: max {gap.max():.3g} rad/s "
-        f"({gap.max() / peak:.2e} of peak, at t = {fine.t[gap.argmax()]:.3f} s), "
-        f"99th percentile {np.quantile(gap, 0.99) / peak:.2e} of peak, median {np.median(gap):.2g} rad/s"
+        f"(d) the file's settings against step 1e-4, refinement 7, resolution 14 over 25 s: "
+        f"max {gap.max() / peak:.2e} of peak (t = {r.t[gap.argmax()]:.3f} s), "
+        f"99.9th percentile {np.quantile(gap, 0.999) / peak:.2e}, median {np.median(gap) / peak:.1e}"
     )
 
 

@@ -17,11 +17,11 @@ notes:
 transmission: paper_underdrive.yaml
 duration: 25.0
 sample_rate: 1000
-# Steps of 0.2 ms; near a mesh that may leave contact they are cut to 0.2 ms / 2^5 = 6.25 us
-# (a separation shorter than a step would be missed), and contact changes, slips and locks
-# are located to 0.2 ms / 2^10 = 0.2 us, where the step that holds one is split exactly.
-# Against a Radau run at rtol 1e-10 the speeds agree to 1.3e-4 of their peak over 0-3 s
-# (python benchmarks/bench_shift.py).
+# Steps of 0.2 ms; near a band edge (a mesh about to touch or to separate) they are cut to
+# 0.2 ms / 2^5 = 6.25 us, since a contact shorter than a step could be missed; contact
+# changes, slips and locks are located to 0.2 ms / 2^10 = 0.2 us, and the step that holds a
+# contact change is split exactly at it. Against Radau at rtol 1e-10 the speeds agree to
+# 5e-5 of their peak over the first 3 s (python benchmarks/bench_shift.py).
 step: 2.0e-4
 contact_refinement: 5
 event_resolution: 10

@@ -436,7 +436,8 @@ def cmd_simulate(args: argparse.Namespace) -> int:
         f"balance error {e['balance_error']:.2g}"
     )
     st = result.stats
-    print(f"{st['steps']} steps, {st['events']} logged events, {st['systems']} linear systems, "
+    print(f"{st['steps']} steps ({st['steps_tried']} tried), {st['contact_changes']} contact "
+          f"changes, {st['events']} logged events, {st['systems']} linear systems, "
           f"{st['wall_s']:.2f} s wall")  # fmt: skip
     for path, what in ((args.output, "samples"), (args.plot, "plot")):
         if path:

@@ -191,10 +191,21 @@ def parse_scenario(data: Any, smap: SourceMap) -> tuple[Scenario, Transmission]:
     """Validate a scenario and load the transmission it names."""
     if not isinstance(data, dict):
         raise ConfigError([smap.issue("a scenario file is a mapping of fields", ())])
+    if "transmission" not in data and ("bodies" in data or "planetary_sets" in data):
+        raise ConfigError(
+            [
+                smap.issue(
+                    "this is a transmission, not a scenario",
+                    (),
+                    "a scenario names it (`transmission: file.yaml`) and gives the duration, "
+                    "torques and schedule; see docs/simulation.md or configs/paper_section4.yaml",
+                )
+            ]
+        )
     try:
         sc = Scenario.model_validate(data)
     except ValidationError as exc:
-        raise ConfigError(_pydantic_issues(exc, data, smap)) from None
+        raise ConfigError(_pydantic_issues(exc, data, smap, Scenario)) from None
     here = Path(smap.file).parent
     ref = sc.transmission
     target = here / ref if (here / ref).exists() else ref

@@ -10,7 +10,8 @@ from __future__ import annotations
 import difflib
 import math
 import re
-from typing import Annotated, Any, Literal
+from types import UnionType
+from typing import Annotated, Any, Literal, Union, get_args, get_origin
 
 from pydantic import BaseModel, ConfigDict, Field, PrivateAttr, ValidationError, model_validator
 
@@ -217,6 +218,8 @@ def _data_path(data: Any, loc: tuple[Any, ...]) -> tuple[str | int, ...]:
         elif isinstance(node, list) and isinstance(part, int) and 0 <= part < len(node):
             out.append(part)
             node = node[part]
+        elif isinstance(node, dict) and part == node.get("type"):
+            continue  # the tag of a union member (torques, loads): not a key of the data
         elif isinstance(node, dict) and not isinstance(part, int):
             # a missing or extra key: name it, then stop walking
             out.append(part)
@@ -227,30 +230,61 @@ def _data_path(data: Any, loc: tuple[Any, ...]) -> tuple[str | int, ...]:
     return tuple(out)
 
 
-_MODEL_FOR_PATH = {
-    "bodies": Body,
-    "planetary_sets": PlanetarySet,
-    "gear_pairs": GearPair,
-    "shafts": Shaft,
-    "links": Link,
-    "clutches": Clutch,
-    "brakes": Brake,
-}
-
-
 def _close(word: str, options: list[str]) -> str | None:
     match = difflib.get_close_matches(word, options, n=3, cutoff=0.5)
     return ", ".join(f"'{m}'" for m in match) if match else None
 
 
-def _hint_for(err: dict[str, Any], path: tuple[str | int, ...]) -> str | None:
+def _model_at(root: type[BaseModel], data: Any, path: tuple[str | int, ...]):
+    """The model whose fields the key at ``path`` is one of: the field types followed down
+    from ``root`` (lists, mappings, optionals, and unions told apart by their ``type``)."""
+    kind: Any = root
+    node = data
+    for key in path[:-1]:
+        node = node[key] if isinstance(node, (dict, list)) else None
+        kind = _unwrap(kind, node)
+        if isinstance(kind, type) and issubclass(kind, BaseModel) and isinstance(key, str):
+            field = kind.model_fields.get(key)
+            if field is None:
+                return None
+            kind = field.annotation
+        elif get_origin(kind) in (list, tuple, dict):
+            kind = get_args(kind)[-1]
+        else:
+            return None
+    kind = _unwrap(kind, node)
+    return kind if isinstance(kind, type) and issubclass(kind, BaseModel) else None
+
+
+def _unwrap(kind: Any, node: Any) -> Any:
+    """Annotated and Optional away; a union of models picked by the data's ``type``."""
+    while True:
+        origin = get_origin(kind)
+        if origin is Annotated:
+            kind = get_args(kind)[0]
+        elif origin in (Union, UnionType):
+            options = [a for a in get_args(kind) if a is not type(None)]
+            if len(options) == 1:
+                kind = options[0]
+                continue
+            tag = node.get("type") if isinstance(node, dict) else None
+            for option in options:
+                field = getattr(option, "model_fields", {}).get("type")
+                if field is not None and tag in get_args(field.annotation):
+                    return option
+            return None
+        else:
+            return kind
+
+
+def _hint_for(
+    err: dict[str, Any], path: tuple[str | int, ...], root: type[BaseModel], data: Any
+) -> str | None:
     kind = err["type"]
     if kind == "extra_forbidden":
-        model = Transmission
-        if len(path) >= 2 and path[0] in _MODEL_FOR_PATH:
-            model = _MODEL_FOR_PATH[str(path[0])]
-        if len(path) >= 4 and path[2] in ("meshes", "mesh") or path[:1] == ("mesh_defaults",):
-            model = Mesh
+        model = _model_at(root, data, path)
+        if model is None:
+            return None
         fields = list(model.model_fields)
         close = _close(str(path[-1]), fields)
         allowed = ", ".join(fields)
@@ -270,7 +304,12 @@ def _hint_for(err: dict[str, Any], path: tuple[str | int, ...]) -> str | None:
     return None
 
 
-def _pydantic_issues(exc: ValidationError, data: Any, smap: SourceMap) -> list[Issue]:
+def _pydantic_issues(
+    exc: ValidationError, data: Any, smap: SourceMap, root: type[BaseModel] | None = None
+) -> list[Issue]:
+    """pydantic's errors as Issues at the user's lines; ``root`` is the model validated
+    (a Transmission unless given), for the fields an unknown key could have meant."""
+    root = root or Transmission
     errs = [(err, _data_path(data, tuple(err["loc"]))) for err in exc.errors()]
     # a misspelt field is both an unknown key and a missing one: report it once, as unknown
     extra = {(p[:-1], str(p[-1])) for e, p in errs if e["type"] == "extra_forbidden" and p}
@@ -288,7 +327,9 @@ def _pydantic_issues(exc: ValidationError, data: Any, smap: SourceMap) -> list[I
         if err["type"] == "extra_forbidden" and path:
             msg = f"unknown field '{path[-1]}'"
         issues.append(
-            smap.issue(msg, path, _hint_for(err, path), at_key=err["type"] == "extra_forbidden")
+            smap.issue(
+                msg, path, _hint_for(err, path, root, data), at_key=err["type"] == "extra_forbidden"
+            )
         )
     return issues
 

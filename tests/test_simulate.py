@@ -639,6 +639,53 @@ def test_unknown_element_in_the_schedule_names_its_line(tmp_path):
     assert "scenario.yaml:8:15: schedule[1].release[0]" in str(info.value)
 
 
+def test_misspelt_scenario_fields_are_hinted_from_their_own_model(tmp_path):
+    """An unknown key in a torque, a load, an element model or at the top is named at its
+    line, with the fields of that very model (a sine torque's, a vehicle load's), not the
+    transmission's; the union tag (`type: sine`) is not mistaken for a key."""
+    (tmp_path / "train.yaml").write_text(yaml.safe_dump(_two(), sort_keys=False))
+    text = "\n".join(
+        [
+            "title: typos",
+            "transmission: train.yaml",
+            "duration: 1.0",
+            "torques:",
+            "  - {type: sine, body: a, amplitud: 1.0, frequency: 0.4}",
+            "loads:",
+            "  - {type: vehicle, body: b, inertia: 1.0, areo: 0.1}",
+            "elements:",
+            "  C: {model: friction, capacity: 10, muu: 0.1}",
+            "schedul: []",
+            "",
+        ]
+    )
+    path = tmp_path / "scenario.yaml"
+    path.write_text(text)
+    with pytest.raises(ConfigError) as info:
+        load_scenario(path)
+    found = {i.path: (i.line, i.hint) for i in info.value.issues}
+    assert found[("torques", 0, "amplitud")] == (
+        5, "did you mean 'amplitude'? allowed fields: type, body, amplitude, frequency, phase, offset"
+    )  # fmt: skip
+    line, hint = found[("loads", 0, "areo")]
+    assert line == 7 and hint.startswith("did you mean 'aero'? allowed fields: type, body, inertia")
+    line, hint = found[("elements", "C", "muu")]
+    assert line == 9 and hint.startswith("did you mean 'mu'? allowed fields: model, capacity, mu")
+    line, hint = found[("schedul",)]
+    assert line == 10 and hint.startswith("did you mean 'schedule'? allowed fields: title, notes")
+    assert len(found) == 4
+
+
+def test_a_transmission_given_as_the_scenario_says_so(tmp_path):
+    path = tmp_path / "train.yaml"
+    path.write_text(yaml.safe_dump(_two(), sort_keys=False))
+    with pytest.raises(ConfigError) as info:
+        load_scenario(path)
+    (issue,) = info.value.issues
+    assert issue.message == "this is a transmission, not a scenario"
+    assert "transmission: file.yaml" in issue.hint
+
+
 @pytest.mark.parametrize("model", ["ideal", "friction"])
 def test_schedule_entry_at_time_zero_is_applied_or_rejected(tmp_path, model):
     """The schema accepts `time: 0`; such an entry must either act at t = 0 or be an error,
