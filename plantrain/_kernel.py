@@ -105,21 +105,28 @@ def _code(pattern):
 
 
 @njit(cache=True)
+def _mesh_ends(j, x, xn, n, rb, rb0):
+    """Deflection and its rate of backlash mesh j at the two ends of a step (x, xn)."""
+    da = rb0[j]
+    db = rb0[j]
+    va = 0.0
+    vb = 0.0
+    for i in range(n):
+        da += rb[j, i] * x[i]
+        db += rb[j, i] * xn[i]
+        va += rb[j, i] * x[n + i]
+        vb += rb[j, i] * xn[n + i]
+    return da, db, va, vb
+
+
+@njit(cache=True)
 def _brief_contact(x, xn, n, rb, rb0, band, pattern, tau):
     """A free mesh (pattern 0 at both ends) that touched within the step: the cubic through
     δ and δ' at the step's ends leaves the dead band between them."""
     for j in range(rb.shape[0]):
         if pattern[j] != 0:
             continue
-        da = rb0[j]
-        db = rb0[j]
-        va = 0.0
-        vb = 0.0
-        for i in range(n):
-            da += rb[j, i] * x[i]
-            db += rb[j, i] * xn[i]
-            va += rb[j, i] * x[n + i]
-            vb += rb[j, i] * xn[n + i]
+        da, db, va, vb = _mesh_ends(j, x, xn, n, rb, rb0)
         # Hermite cubic δ(s), s in [0, 1]: δ' = a s² + b s + c (per unit s)
         ma, mb = va * tau, vb * tau
         a = 6.0 * (da - db) + 3.0 * (ma + mb)
@@ -232,15 +239,7 @@ def _crossings(x, xn, n, rb, rb0, band, old, new, tau, r):
             continue
         count += 1
         edge = (new[j] if old[j] == 0 else old[j]) * band[j]
-        da = rb0[j]
-        db = rb0[j]
-        va = 0.0
-        vb = 0.0
-        for i in range(n):
-            da += rb[j, i] * x[i]
-            db += rb[j, i] * xn[i]
-            va += rb[j, i] * x[n + i]
-            vb += rb[j, i] * xn[n + i]
+        da, db, va, vb = _mesh_ends(j, x, xn, n, rb, rb0)
         ma, mb = va * tau, vb * tau
         s = (edge - da) / (db - da) if db != da else 0.5
         s = min(max(s, 0.0), 1.0)

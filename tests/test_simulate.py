@@ -609,9 +609,19 @@ def test_ideal_clutch_engage_and_release_against_oscillators(tmp_path):
 # --------------------------------------------------------------------------- 7. validation
 
 
-def test_unknown_element_in_the_schedule_names_its_line(tmp_path):
+def _rejected(tmp_path, lines: list[str]) -> ConfigError:
+    """The error of a scenario written line by line, on the two-body train."""
     (tmp_path / "train.yaml").write_text(yaml.safe_dump(_two(), sort_keys=False))
-    text = "\n".join(
+    path = tmp_path / "scenario.yaml"
+    path.write_text("\n".join([*lines, ""]))
+    with pytest.raises(ConfigError) as info:
+        load_scenario(path)
+    return info.value
+
+
+def test_unknown_element_in_the_schedule_names_its_line(tmp_path):
+    error = _rejected(
+        tmp_path,
         [
             "title: bad schedule",
             "transmission: train.yaml",
@@ -621,14 +631,9 @@ def test_unknown_element_in_the_schedule_names_its_line(tmp_path):
             "    engage: [C]",
             "  - time: 0.5",
             "    release: [C_typo]",
-            "",
-        ]
+        ],
     )
-    path = tmp_path / "scenario.yaml"
-    path.write_text(text)
-    with pytest.raises(ConfigError) as info:
-        load_scenario(path)
-    issues = info.value.issues
+    issues = error.issues
     assert len(issues) == 1
     issue = issues[0]
     assert "unknown clutch or brake 'C_typo'" in issue.message
@@ -636,15 +641,15 @@ def test_unknown_element_in_the_schedule_names_its_line(tmp_path):
     assert issue.path == ("schedule", 1, "release", 0)
     assert issue.column == 15  # at `C_typo` inside the flow list
     assert issue.hint == "elements: C"  # no close match: the known elements are listed
-    assert "scenario.yaml:8:15: schedule[1].release[0]" in str(info.value)
+    assert "scenario.yaml:8:15: schedule[1].release[0]" in str(error)
 
 
 def test_misspelt_scenario_fields_are_hinted_from_their_own_model(tmp_path):
     """An unknown key in a torque, a load, an element model or at the top is named at its
     line, with the fields of that very model (a sine torque's, a vehicle load's), not the
     transmission's; the union tag (`type: sine`) is not mistaken for a key."""
-    (tmp_path / "train.yaml").write_text(yaml.safe_dump(_two(), sort_keys=False))
-    text = "\n".join(
+    error = _rejected(
+        tmp_path,
         [
             "title: typos",
             "transmission: train.yaml",
@@ -656,14 +661,9 @@ def test_misspelt_scenario_fields_are_hinted_from_their_own_model(tmp_path):
             "elements:",
             "  C: {model: friction, capacity: 10, muu: 0.1}",
             "schedul: []",
-            "",
-        ]
+        ],
     )
-    path = tmp_path / "scenario.yaml"
-    path.write_text(text)
-    with pytest.raises(ConfigError) as info:
-        load_scenario(path)
-    found = {i.path: (i.line, i.hint) for i in info.value.issues}
+    found = {i.path: (i.line, i.hint) for i in error.issues}
     assert found[("torques", 0, "amplitud")] == (
         5, "did you mean 'amplitude'? allowed fields: type, body, amplitude, frequency, phase, offset"
     )  # fmt: skip
