@@ -5,7 +5,8 @@ the independent solve_ivp integrator (plantrain.reference):
     contact changes, events;
 (b) its speed error against a tight-tolerance reference (Radau, rtol 1e-10) over the first
     3 s, with the spread of the reference itself (rtol 1e-8 against 1e-10) to show what
-    "tight" buys; with --full, the whole 25 s against Radau at rtol 1e-9 (about 4 minutes);
+    "tight" buys; with --full also the second gear, 13–25 s, from plantrain's state at 13 s,
+    against Radau at rtol 1e-10 and 1e-9 (about 5 minutes more);
 (c) the 1 s around the shift, 12.0–13.0 s, from the same state: solve_ivp Radau with the
     analytic Jacobian at rtol 1e-6 against plantrain, wall times and ratio;
 (d) the file's settings against a run with every accuracy control tighter (step 0.1 ms,
@@ -35,6 +36,7 @@ from plantrain.simulate import _Run, build_model, simulate
 ROOT = Path(__file__).resolve().parents[1]
 CHECK_SPAN = (0.0, 3.0)  # (b): the reference from rest over this stretch
 WINDOW = (12.0, 13.0)  # (c)
+SECOND_GEAR = (13.0, 25.0)  # (b) with --full
 
 
 class _RunFrom(_Run):
@@ -84,7 +86,7 @@ def _worst(err: np.ndarray, t: np.ndarray, bodies: list[str]) -> str:
     return f"{err.max():.4g} rad/s ({bodies[j]} at t = {t[k]:.3f} s)"
 
 
-def _compare(label: str, r, ref, span: tuple[float, float]) -> None:
+def _compare(label: str, r, ref, span: tuple[float, float], bodies: list[str]) -> None:
     """Speed errors of run ``r`` against ``ref`` over ``span``, relative to the peak speed."""
     sel = (r.t >= span[0] - 1e-9) & (r.t <= span[1] + 1e-9)
     err = np.abs(r.omega[sel] - ref.omega)
@@ -94,7 +96,7 @@ def _compare(label: str, r, ref, span: tuple[float, float]) -> None:
     enc = np.abs(np.diff(r.theta[sel], axis=0) / dt - np.diff(ref.theta, axis=0) / dt)
     print(
         f"{label}: max {err.max() / peak:.2e} of peak |ω| {peak:.4g} rad/s, "
-        f"{_worst(err, ref.t, r.bodies)}; 99.9th percentile {np.quantile(per_sample, 0.999):.2e}, "
+        f"{_worst(err, ref.t, bodies)}; 99.9th percentile {np.quantile(per_sample, 0.999):.2e}, "
         f"median {np.median(per_sample):.1e}; {(per_sample > 1e-3).sum()} of {len(ref.t)} "
         f"samples over 1e-3; speeds from angles (Δθ/Δt): max {enc.max() / peak:.2e}"
     )
@@ -123,26 +125,32 @@ def main() -> None:
     )
 
     # (b) its error against a tight reference
-    if full:
+    refs = {}
+    for rtol in (1e-8, 1e-10):
         w0 = time.perf_counter()
-        ref = reference_solve(sc, tr, (0.0, sc.duration), rtol=1e-9)
-        print(f"    reference over 0–{sc.duration:g} s: {time.perf_counter() - w0:.0f} s wall")
-        _compare(f"(b) the 25 s run against Radau rtol 1e-9, 0–{sc.duration:g} s", r, ref,
-                 (0.0, sc.duration))  # fmt: skip
-    else:
-        refs = {}
-        for rtol in (1e-8, 1e-10):
+        refs[rtol] = reference_solve(sc, tr, CHECK_SPAN, rtol=rtol)
+        print(
+            f"    reference rtol {rtol:g} over {CHECK_SPAN[0]:g}–{CHECK_SPAN[1]:g} s: "
+            f"{time.perf_counter() - w0:.1f} s wall, {refs[rtol].stats['steps']} steps"
+        )
+    _compare(f"(b) the 25 s run against Radau rtol 1e-10, {CHECK_SPAN[0]:g}–{CHECK_SPAN[1]:g} s",
+             r, refs[1e-10], CHECK_SPAN, r.bodies)  # fmt: skip
+    _compare("    Radau rtol 1e-8 against 1e-10", refs[1e-8], refs[1e-10], CHECK_SPAN, r.bodies)
+    if full:
+        # the second gear from plantrain's state at its start: both references from there
+        t0, t1 = SECOND_GEAR
+        start = state_from_result(simulate(sc.model_copy(update={"duration": t0}), tr), sc, t0)
+        own = plantrain_window(sc, tr, start, t0, t1)
+        second = {}
+        for rtol in (1e-9, 1e-10):
             w0 = time.perf_counter()
-            refs[rtol] = reference_solve(sc, tr, CHECK_SPAN, rtol=rtol)
-            print(
-                f"    reference rtol {rtol:g} over {CHECK_SPAN[0]:g}–{CHECK_SPAN[1]:g} s: "
-                f"{time.perf_counter() - w0:.1f} s wall, {refs[rtol].stats['steps']} steps"
-            )
-        _compare(f"(b) the 25 s run against Radau rtol 1e-10, {CHECK_SPAN[0]:g}–{CHECK_SPAN[1]:g} s",
-                 r, refs[1e-10], CHECK_SPAN)  # fmt: skip
-        spread = np.abs(refs[1e-8].omega - refs[1e-10].omega).max()
-        peak = float(np.abs(refs[1e-10].omega).max())
-        print(f"    Radau rtol 1e-8 against 1e-10: max {spread / peak:.2e} of peak")
+            second[rtol] = reference_solve(sc, tr, SECOND_GEAR, rtol=rtol, initial=start)
+            print(f"    reference rtol {rtol:g} over {t0:g}–{t1:g} s: "
+                  f"{time.perf_counter() - w0:.0f} s wall")  # fmt: skip
+        _compare(f"(b) plantrain against Radau rtol 1e-10, {t0:g}–{t1:g} s", own, second[1e-10],
+                 SECOND_GEAR, r.bodies)  # fmt: skip
+        _compare("    Radau rtol 1e-9 against 1e-10", second[1e-9], second[1e-10], SECOND_GEAR,
+                 r.bodies)  # fmt: skip
 
     # (c) the window around the shift from the same state
     t0, t1 = WINDOW
