@@ -264,12 +264,12 @@ def _crossings(x, xn, n, rb, rb0, band, old, new, tau, r):
 @njit(cache=True)
 def run(
     x, P, P_end, n, s,
-    codes, steps, uconst, lms, lconst, cmats,
+    codes, steps, uconst, lms, lconst,
     U, lu, lcap, usrc, scap,
     rb, rb0, band, pattern,
     sr, ssign, smask, l_drag, drag_i, drag_c, h,
     rec_every, rec_offset, rec_x, rec_p, acc, contact_levels,
-    kr, cr, c0, minv, kb, cb, counts,
+    kr, cr, c0, minv, kb, cb, rate, ddot, counts,
 ):  # fmt: skip
     """Advance from position P to P_end, in units of h/2^L from the first sample.
 
@@ -283,7 +283,9 @@ def run(
     Returns (status, position, bank index, records): status 0 at P_end, 1 for a slip or lock
     event, 2 for a contact pattern not in the bank (``pattern`` then holds it). States are
     recorded where (rec_offset + P) is a multiple of rec_every; ``counts`` accumulates the
-    steps tried and the contact changes. Near a possible separation
+    steps tried and the contact changes. ``ddot`` carries the mesh deflection accelerations
+    of the last step from call to call; ``rate`` bounds the fastest mode, to size the RK4
+    pieces of an event step. Near a possible separation
     of a mesh in contact (faster than a step of h may show) the step is halved, down to
     h/2^contact_levels. ``acc`` accumulates
     [source work, damping, clutch slip, drag, body friction] by the trapezoid rule; ``smask``
@@ -311,10 +313,10 @@ def run(
     _interp(scap, p, sc)
     pw = np.zeros(5)
     qw = np.zeros(5)
-    _power(x, n, cmats[s], us, sr, sc, smask, drag_i, drag_c, pw)
-    ddot = np.zeros(nb)  # mesh deflection accelerations over the last step
+    _power(x, n, cr, rb, cb, pattern, us, sr, sc, smask, drag_i, drag_c, pw)
     floor = 0
     hunting = False
+    hunt_end = 0
     work = np.empty((5, 2 * n))  # RK4 stages for the split of event steps
     cross = np.empty(nb)  # where in an event step each mesh changes region
     cur = np.empty(nb, dtype=np.int64)  # the contact pattern along it
@@ -341,11 +343,13 @@ def run(
         if crossed and lev < levels:
             floor = lev + 1  # retry from the same point with half the step
             hunting = True
+            hunt_end = P + span_units  # the event lies in [P, hunt_end]
             continue
         # the finest step holds a contact change: redo it exactly, the old pattern up to
         # the crossing and the new one after it (several meshes in turn), so the event
         # time is not rounded to the step (the mesh damping force jumps there)
-        if crossed and _crossings(x, xn, n, rb, rb0, band, pattern, now, span * h, cross) > 0:
+        split = crossed and _crossings(x, xn, n, rb, rb0, band, pattern, now, span * h, cross) > 0
+        if split:
             counts[1] += 1
             _interp(U, p, u0)
             _interp(U, p + span, u1)
@@ -357,19 +361,34 @@ def run(
             while True:  # each changed mesh switches at its own crossing, in order
                 j = np.argmin(cross)
                 b = min(cross[j], 1.0)
-                _rk4(xn, a, b, span * h, u0, u1, d, n, kr, cr, c0, minv, rb, rb0, kb, cb,
-                     band, cur, drag_i, work)  # fmt: skip
+                # RK4 pieces short enough (ω·τ ≤ 0.02) to be exact to rounding
+                pieces = max(1, int(np.ceil(rate * (b - a) * span * h / 0.02)))
+                for k in range(pieces):
+                    a_k = a + (b - a) * k / pieces
+                    b_k = a + (b - a) * (k + 1) / pieces
+                    _rk4(xn, a_k, b_k, span * h, u0, u1, d, n, kr, cr, c0, minv, rb, rb0, kb,
+                         cb, band, cur, drag_i, work)  # fmt: skip
+                # the energy terms over the piece, with the damping of its own pattern
+                _interp(usrc, p + b * span, us)
+                _interp(scap, p + b * span, sc)
+                _power(xn, n, cr, rb, cb, cur, us, sr, sc, smask, drag_i, drag_c, qw)
+                for i in range(5):
+                    acc[i] += 0.5 * h * span * (b - a) * (pw[i] + qw[i])
                 if cross[j] > 1.0:
                     break
                 cur[j] = now[j]
                 cross[j] = 2.0
                 a = b
-        _interp(usrc, p + span, us)
-        _interp(scap, p + span, sc)
-        _power(xn, n, cmats[s], us, sr, sc, smask, drag_i, drag_c, qw)
-        for i in range(5):
-            acc[i] += 0.5 * h * span * (pw[i] + qw[i])
-            pw[i] = qw[i]
+                _power(xn, n, cr, rb, cb, cur, us, sr, sc, smask, drag_i, drag_c, pw)
+            for i in range(5):
+                pw[i] = qw[i]
+        else:
+            _interp(usrc, p + span, us)
+            _interp(scap, p + span, sc)
+            _power(xn, n, cr, rb, cb, pattern, us, sr, sc, smask, drag_i, drag_c, qw)
+            for i in range(5):
+                acc[i] += 0.5 * h * span * (pw[i] + qw[i])
+                pw[i] = qw[i]
         for j in range(nb):
             va = 0.0
             vb = 0.0
@@ -380,11 +399,11 @@ def run(
         for i in range(2 * n):
             x[i] = xn[i]
         P += span_units
-        # hunting an event: this half did not cross, so the other half does (it ends where
-        # the step that crossed ended): go straight to its first half
-        floor = min(lev + 1, levels) if hunting and not crossed else 0
-        if crossed:
-            hunting = False
+        # hunting an event: when this step, the first half of the rest of the step that
+        # crossed, did not cross, the other half does: go straight to its first half. (It
+        # may not, after a touch too brief for the finest step: the hunt then ends with it.)
+        hunting = hunting and not crossed and hunt_end - P == span_units
+        floor = min(lev + 1, levels) if hunting else 0
         if P == next_rec:
             next_rec += rec_every
             for i in range(2 * n):
@@ -393,13 +412,8 @@ def run(
             nrec += 1
         if not crossed:
             continue
-        # the finest step crossed an event: a slip or a lock goes back to the caller
-        _locks(lu, lcap, lconst[s], P / unit, l1, c1)
-        region(delta, band, now)
-        if _event(x, n, rb, rb0, band, now, sr, ssign, lms[s], l1, c1, l_drag, d, now, delta):
-            for j in range(nb):
-                pattern[j] = now[j]
-            return 1, P, s, nrec
+        # the finest step crossed an event: the new contact pattern's system, if banked,
+        # then a slip or a lock goes back to the caller
         for j in range(nb):
             pattern[j] = now[j]
         code = _code(pattern)
@@ -411,7 +425,9 @@ def run(
         if found < 0:
             return 2, P, s, nrec
         s = found
-        _power(x, n, cmats[s], us, sr, sc, smask, drag_i, drag_c, pw)
+        _locks(lu, lcap, lconst[s], P / unit, l1, c1)
+        if _event(x, n, rb, rb0, band, pattern, sr, ssign, lms[s], l1, c1, l_drag, d, now, delta):
+            return 1, P, s, nrec
     return 0, P, s, nrec
 
 
@@ -436,8 +452,9 @@ def _locks(lu, lcap, lconst, p, l1, c1):
 
 
 @njit(cache=True)
-def _power(x, n, cmat, usrc, sr, scap, smask, drag_i, drag_c, out):
-    """Source power and the dissipation rates (damping, clutch slip, drag, body friction)."""
+def _power(x, n, cr, rb, cb, pattern, usrc, sr, scap, smask, drag_i, drag_c, out):
+    """Source power and the dissipation rates (damping, clutch slip, drag, body friction);
+    the damping of the meshes in contact in ``pattern`` included."""
     for i in range(5):
         out[i] = 0.0
     for i in range(n):
@@ -445,8 +462,14 @@ def _power(x, n, cmat, usrc, sr, scap, smask, drag_i, drag_c, out):
         out[0] += usrc[i] * v
         s = 0.0
         for j in range(n):
-            s += cmat[i, j] * x[n + j]
+            s += cr[i, j] * x[n + j]
         out[1] += v * s
+    for j in range(rb.shape[0]):
+        if pattern[j] != 0:
+            v = 0.0
+            for i in range(n):
+                v += rb[j, i] * x[n + i]
+            out[1] += cb[j] * v * v
     for j in range(sr.shape[0]):
         rel = 0.0
         for i in range(n):

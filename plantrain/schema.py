@@ -211,14 +211,14 @@ def _data_path(data: Any, loc: tuple[Any, ...]) -> tuple[str | int, ...]:
     """Drop the parts of a pydantic error location that are not in the user's data."""
     out: list[str | int] = []
     node = data
-    for part in loc:
+    for k, part in enumerate(loc):
         if isinstance(node, dict) and part in node:
             out.append(part)
             node = node[part]
         elif isinstance(node, list) and isinstance(part, int) and 0 <= part < len(node):
             out.append(part)
             node = node[part]
-        elif isinstance(node, dict) and part == node.get("type"):
+        elif isinstance(node, dict) and part == node.get("type") and k < len(loc) - 1:
             continue  # the tag of a union member (torques, loads): not a key of the data
         elif isinstance(node, dict) and not isinstance(part, int):
             # a missing or extra key: name it, then stop walking
@@ -281,6 +281,8 @@ def _hint_for(
     err: dict[str, Any], path: tuple[str | int, ...], root: type[BaseModel], data: Any
 ) -> str | None:
     kind = err["type"]
+    if not path:
+        return None
     if kind == "extra_forbidden":
         model = _model_at(root, data, path)
         if model is None:
@@ -290,7 +292,8 @@ def _hint_for(
         allowed = ", ".join(fields)
         return (f"did you mean {close}? " if close else "") + f"allowed fields: {allowed}"
     if kind == "missing":
-        return f"add `{path[-1]}:` here (see docs/yaml.md)"
+        doc = "docs/yaml.md" if root is Transmission else "docs/simulation.md"
+        return f"add `{path[-1]}:` here (see {doc})"
     if kind in ("greater_than", "greater_than_equal"):
         return "inertias, radii, stiffnesses and counts must be positive; damping and backlash ≥ 0"
     if kind in ("float_parsing", "float_type", "int_parsing", "int_type", "int_from_float"):

@@ -190,6 +190,10 @@ class Mode:
         self.K_lin = T.T @ model.K_lin @ T  # without the backlash meshes: for the kernel's
         self.C_lin = T.T @ model.C_lin @ T  # own right-hand side at contact changes
         self.rb = model.Rb @ T
+        # the fastest rate any contact pattern can have, √max(K_ii/m_i) with every mesh in
+        # contact: it sizes the pieces of an event step
+        k_all = self.K_lin + (self.rb.T * model.kb) @ self.rb
+        self.rate = float(np.sqrt(max(np.max(np.diag(k_all) / self.m_r), 1.0)))
         self.locked = sorted(locked)
         # λ_e = W[:, e]ᵀ·F_full: the torque each locked joint carries, accelerations eliminated
         self.W = _lock_weights(model, T, self.m_r, ideal, self.locked)
@@ -309,8 +313,7 @@ class Bank:
         k = len(self.systems)
         self.codes[c] = k
         self.systems.append(sys)
-        parts = (np.array(c), sys.levels(self.levels), sys.lock_matrix(), sys.C, sys.g_full,
-                 sys.K_full)  # fmt: skip
+        parts = (np.array(c), sys.levels(self.levels), sys.lock_matrix(), sys.g_full, sys.K_full)
         if not self._stack:  # room for 64 patterns; untouched memory costs no pages
             self._stack = [np.empty((64, *np.shape(a)), dtype=np.asarray(a).dtype) for a in parts]
         elif k == len(self._stack[0]):
@@ -321,12 +324,12 @@ class Bank:
 
     def arrays(self, theta0: np.ndarray):
         k = len(self.systems)
-        codes, steps, lms, cmats, gs, ks = (a[:k] for a in self._stack)
+        codes, steps, lms, gs, ks = (a[:k] for a in self._stack)
         f0 = gs - ks @ theta0  # (S, n_full): constant spring forcing per pattern
         sys0 = self.systems[0]
         uconst = f0 @ sys0.T
         lconst = f0 @ sys0.W
-        return codes, steps, uconst, lms, lconst, cmats
+        return codes, steps, uconst, lms, lconst
 
 
 # --------------------------------------------------------------------------- results
@@ -394,6 +397,7 @@ class _Run:
         self.segments: list[tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, str]] = []
         self.acc = np.zeros(5)
         self.counts = np.zeros(2, dtype=np.int64)  # steps tried, contact changes
+        self.ddot = np.zeros(len(model.band))  # mesh deflection accelerations, last step
         self.marks: list[tuple[float, np.ndarray, float]] = []  # (t, acc, impacts) at stops
         self.impact = 0.0
         self.steps_taken = 0
@@ -696,7 +700,7 @@ class _Run:
                 sr, ssign, smask, l_drag, sys.drag_i, model.drag_c, self.h,
                 stride * unit, g0 * unit, rec_x, rec_p, self.acc, self.contact_levels,
                 sys.K_lin, sys.C_lin, -(model.K_lin @ self.theta0) @ sys.T, 1.0 / sys.m_r,
-                model.kb, model.cb, self.counts,
+                model.kb, model.cb, sys.mode.rate, self.ddot, self.counts,
             )  # fmt: skip
             self.steps_taken += -(-(P - P0) // unit)
             rec_t += list((g0 + rec_p[:nrec]) * self.h)

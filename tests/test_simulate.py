@@ -676,6 +676,18 @@ def test_misspelt_scenario_fields_are_hinted_from_their_own_model(tmp_path):
     assert len(found) == 4
 
 
+def test_a_top_level_key_named_like_a_value_is_just_unknown(tmp_path):
+    """`type: duration` at the top, with no duration: a missing field and an unknown one,
+    not a crash (a union tag is looked for only where one can be)."""
+    error = _rejected(tmp_path, ["title: t", "transmission: train.yaml", "type: duration"])
+    found = {i.path: (i.message, i.hint) for i in error.issues}
+    assert found[("duration",)] == (
+        "Field required",
+        "add `duration:` here (see docs/simulation.md)",
+    )
+    assert found[("type",)][0] == "unknown field 'type'"
+
+
 def test_a_transmission_given_as_the_scenario_says_so(tmp_path):
     path = tmp_path / "train.yaml"
     path.write_text(yaml.safe_dump(_two(), sort_keys=False))
