@@ -269,7 +269,7 @@ def run(
     rb, rb0, band, pattern,
     sr, ssign, smask, l_drag, drag_i, drag_c, h,
     rec_every, rec_offset, rec_x, rec_p, acc, contact_levels,
-    kr, cr, c0, minv, kb, cb, rate, ddot, counts,
+    kr, cr, c0, minv, kb, cb, rate, ddot, counts, check_start,
 ):  # fmt: skip
     """Advance from position P to P_end, in units of h/2^L from the first sample.
 
@@ -284,8 +284,9 @@ def run(
     event, 2 for a contact pattern not in the bank (``pattern`` then holds it). States are
     recorded where (rec_offset + P) is a multiple of rec_every; ``counts`` accumulates the
     steps tried and the contact changes. ``ddot`` carries the mesh deflection accelerations
-    of the last step from call to call; ``rate`` bounds the fastest mode, to size the RK4
-    pieces of an event step. Near a possible separation
+    of the last step from call to call; ``rate`` is the fastest mode (every mesh in contact),
+    to size the RK4 pieces of an event step. With ``check_start`` the state at P is first
+    checked for a slip or lock (the call after a new contact pattern was banked). Near a possible separation
     of a mesh in contact (faster than a step of h may show) the step is halved, down to
     h/2^contact_levels. ``acc`` accumulates
     [source work, damping, clutch slip, drag, body friction] by the trapezoid rule; ``smask``
@@ -314,6 +315,11 @@ def run(
     pw = np.zeros(5)
     qw = np.zeros(5)
     _power(x, n, cr, rb, cb, pattern, us, sr, sc, smask, drag_i, drag_c, pw)
+    if check_start:
+        _locks(lu, lcap, lconst[s], P / unit, l1, c1)
+        if _event(x, n, rb, rb0, band, pattern, sr, ssign, lms[s], l1, c1, l_drag,
+                  _drag(x, n, drag_i, drag_c), now, delta):  # fmt: skip
+            return 1, P, s, 0
     floor = 0
     hunting = False
     hunt_end = 0
@@ -361,7 +367,7 @@ def run(
             while True:  # each changed mesh switches at its own crossing, in order
                 j = np.argmin(cross)
                 b = min(cross[j], 1.0)
-                # RK4 pieces short enough (ω·τ ≤ 0.02) to be exact to rounding
+                # RK4 pieces with ω·τ ≤ 0.02: local error (ω·τ)⁵/120 ≈ 3e-11 relative
                 pieces = max(1, int(np.ceil(rate * (b - a) * span * h / 0.02)))
                 for k in range(pieces):
                     a_k = a + (b - a) * k / pieces

@@ -218,7 +218,11 @@ def _data_path(data: Any, loc: tuple[Any, ...]) -> tuple[str | int, ...]:
         elif isinstance(node, list) and isinstance(part, int) and 0 <= part < len(node):
             out.append(part)
             node = node[part]
-        elif isinstance(node, dict) and part == node.get("type") and k < len(loc) - 1:
+        elif (
+            isinstance(node, dict)
+            and part == node.get("type")
+            and (k < len(loc) - 1 or node is not data)
+        ):
             continue  # the tag of a union member (torques, loads): not a key of the data
         elif isinstance(node, dict) and not isinstance(part, int):
             # a missing or extra key: name it, then stop walking

@@ -190,10 +190,12 @@ class Mode:
         self.K_lin = T.T @ model.K_lin @ T  # without the backlash meshes: for the kernel's
         self.C_lin = T.T @ model.C_lin @ T  # own right-hand side at contact changes
         self.rb = model.Rb @ T
-        # the fastest rate any contact pattern can have, √max(K_ii/m_i) with every mesh in
-        # contact: it sizes the pieces of an event step
+        # the fastest mode any contact pattern can have (every mesh in contact): it sizes
+        # the pieces of an event step
         k_all = self.K_lin + (self.rb.T * model.kb) @ self.rb
-        self.rate = float(np.sqrt(max(np.max(np.diag(k_all) / self.m_r), 1.0)))
+        scale = 1.0 / np.sqrt(self.m_r)
+        top = np.linalg.eigvalsh(scale[:, None] * k_all * scale[None, :])[-1]
+        self.rate = float(np.sqrt(max(top, 1.0)))
         self.locked = sorted(locked)
         # λ_e = W[:, e]ᵀ·F_full: the torque each locked joint carries, accelerations eliminated
         self.W = _lock_weights(model, T, self.m_r, ideal, self.locked)
@@ -691,6 +693,7 @@ class _Run:
         pattern = sys.pattern.copy()
         P = pos - g0 * unit
         rec_t, rec_s = [], []
+        banked = False  # a new contact pattern was just banked: check slip and lock at P
         while True:
             arrays = bank.arrays(self.theta0)
             P0 = P
@@ -700,7 +703,7 @@ class _Run:
                 sr, ssign, smask, l_drag, sys.drag_i, model.drag_c, self.h,
                 stride * unit, g0 * unit, rec_x, rec_p, self.acc, self.contact_levels,
                 sys.K_lin, sys.C_lin, -(model.K_lin @ self.theta0) @ sys.T, 1.0 / sys.m_r,
-                model.kb, model.cb, sys.mode.rate, self.ddot, self.counts,
+                model.kb, model.cb, sys.mode.rate, self.ddot, self.counts, banked,
             )  # fmt: skip
             self.steps_taken += -(-(P - P0) // unit)
             rec_t += list((g0 + rec_p[:nrec]) * self.h)
@@ -708,6 +711,7 @@ class _Run:
             if status != 2:
                 break
             s = bank.add(self.system(pattern))
+            banked = True
         return bank.systems[s], g0 * unit + P, status == 1, rec_t, rec_s
 
     def close(self, sys: System, seg_t: list, seg_x: list) -> None:

@@ -44,7 +44,7 @@ def _graze(eps: float, phase: float) -> tuple[int, np.ndarray]:
         np.ones((1, 1)), np.zeros(1), np.array([b]), np.zeros(1, dtype=np.int64),
         np.zeros((0, 1)), np.zeros(0), np.zeros(0), np.zeros(0), -1, 0.0, h,
         (1 << levels) * 10**6, 0, np.zeros((4, 2)), np.zeros(4), np.zeros(5), 4,
-        kr, cr, np.zeros(1), minv, kb, cb, w, np.zeros(1), counts,
+        kr, cr, np.zeros(1), minv, kb, cb, np.sqrt(w * w + kb[0]), np.zeros(1), counts, False,
     )  # fmt: skip
     assert status == 0 and P == nh << levels
     return int(counts[0]), x

@@ -688,6 +688,24 @@ def test_a_top_level_key_named_like_a_value_is_just_unknown(tmp_path):
     assert found[("type",)][0] == "unknown field 'type'"
 
 
+def test_a_torque_entry_that_fails_its_own_check_is_named_as_the_entry(tmp_path):
+    """A ramp ending before it starts: pydantic puts the member's tag (`ramp`) last in the
+    location; the error names the entry, `torques[0]`, not a key `ramp` nobody wrote."""
+    error = _rejected(
+        tmp_path,
+        [
+            "title: t",
+            "transmission: train.yaml",
+            "duration: 1.0",
+            "torques:",
+            "  - {type: ramp, body: a, start: 1.0, end: 0.5, initial: 0, final: 1}",
+        ],
+    )
+    (issue,) = error.issues
+    assert issue.path == ("torques", 0) and issue.line == 5
+    assert "must come after" in issue.message
+
+
 def test_a_transmission_given_as_the_scenario_says_so(tmp_path):
     path = tmp_path / "train.yaml"
     path.write_text(yaml.safe_dump(_two(), sort_keys=False))
