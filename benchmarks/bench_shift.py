@@ -8,7 +8,8 @@ the independent solve_ivp integrator (plantrain.reference):
     "tight" buys; with --full also the second gear, 13–25 s, from plantrain's state at 13 s,
     against Radau at rtol 1e-10 and 1e-9 (about 5 minutes more);
 (c) the 1 s around the shift, 12.0–13.0 s, from the same state: solve_ivp Radau with the
-    analytic Jacobian at rtol 1e-6 against plantrain, wall times and ratio;
+    analytic Jacobian at rtol 1e-6 against plantrain, wall times (medians of runs taken in
+    turns, 3 of Radau and 21 of plantrain) and their ratio;
 (d) the file's settings against a run with every accuracy control tighter (step 0.1 ms,
     contact refinement 7, event resolution 14) over the full 25 s.
 
@@ -22,6 +23,7 @@ over each output interval (Δθ/Δt, what an encoder reads) does not. Both are p
 
 from __future__ import annotations
 
+import statistics
 import sys
 import time
 from pathlib import Path
@@ -155,12 +157,23 @@ def main() -> None:
     # (c) the window around the shift from the same state
     t0, t1 = WINDOW
     start = state_from_result(simulate(sc.model_copy(update={"duration": t0}), tr), sc, t0)
-    refs, wins = [], []
-    t_ref = median_time(
-        lambda: refs.append(reference_solve(sc, tr, WINDOW, rtol=1e-6, initial=start)), repeat=3
-    )
-    t_pt = median_time(lambda: wins.append(plantrain_window(sc, tr, start, t0, t1)), repeat=5)
-    ref, win = refs[-1], wins[-1]
+    # interleaved, so that both see the same state of this noisy machine: three rounds of
+    # one Radau run and seven plantrain runs, after a warm-up of each
+    ref = reference_solve(sc, tr, WINDOW, rtol=1e-6, initial=start)
+    win = plantrain_window(sc, tr, start, t0, t1)
+    ref_times, pt_times, rounds = [], [], []
+    for _ in range(3):
+        w0 = time.perf_counter()
+        ref = reference_solve(sc, tr, WINDOW, rtol=1e-6, initial=start)
+        ref_times.append(time.perf_counter() - w0)
+        these = []
+        for _ in range(7):
+            w0 = time.perf_counter()
+            win = plantrain_window(sc, tr, start, t0, t1)
+            these.append(time.perf_counter() - w0)
+        pt_times += these
+        rounds.append(ref_times[-1] / statistics.median(these))
+    t_ref, t_pt = statistics.median(ref_times), statistics.median(pt_times)
     report(f"(c) solve_ivp Radau rtol 1e-6, jac, {t0:g}–{t1:g} s", t_ref, base)
     print(
         f"    {ref.stats['steps']} steps, {ref.stats['phases']} phases, {ref.stats['nfev']} f-evals"
@@ -172,7 +185,8 @@ def main() -> None:
     )
     err = np.abs(win.omega - ref.omega)
     print(
-        f"    Radau / plantrain wall time: {t_ref / t_pt:.1f} (target 100); "
+        f"    Radau / plantrain wall time: {t_ref / t_pt:.1f} (target 100; per round "
+        f"{', '.join(f'{q:.0f}' for q in rounds)}); "
         f"max |Δω| between the two: {_worst(err, ref.t, win.bodies)}"
     )
 
