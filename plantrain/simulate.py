@@ -623,7 +623,7 @@ class _Run:
         corners = [self.units(c) for c in _torque_corners(sc)]
         end = self.units(sc.duration)
         pos = 0
-        seg_t, seg_x = [0.0], [x.copy()]
+        seg_t, seg_x = [np.array([0.0])], [x[None].copy()]  # blocks of samples
         chunk = 32
         while pos < end:
             stops = [self.units(ev.time) for ev in schedule]
@@ -632,19 +632,19 @@ class _Run:
                       if jt.t_off is not None]  # fmt: skip
             stop = min([end, *[u for u in stops if u > pos]])
             sys, pos, event, rec_t, rec_x = self.advance(sys, x, pos, stop, chunk, stride)
-            seg_t += rec_t
-            seg_x += rec_x
+            seg_t.append(rec_t)
+            seg_x.append(rec_x)
             t = self.time(pos)
             if event:
-                seg_t.append(t)
-                seg_x.append(x.copy())
+                seg_t.append(np.array([t]))
+                seg_x.append(x[None].copy())
                 self.close(sys, seg_t, seg_x)
                 sys, x = self.decide(sys, x, t)
-                seg_t, seg_x = [t], [x.copy()]
+                seg_t, seg_x = [np.array([t])], [x[None].copy()]
                 chunk = 32
             elif pos == stop:
-                seg_t.append(t)
-                seg_x.append(x.copy())
+                seg_t.append(np.array([t]))
+                seg_x.append(x[None].copy())
                 self.close(sys, seg_t, seg_x)
                 theta, omega = self.expand(sys, x)
                 self.marks.append((t, self.acc.copy(), self.impact))
@@ -655,7 +655,7 @@ class _Run:
                 if self.finish_releases(t):
                     sys, x, loss = self.enter(theta, omega)
                     self.book(loss, t, "release")
-                seg_t, seg_x = [t], [x.copy()]
+                seg_t, seg_x = [np.array([t])], [x[None].copy()]
             else:
                 chunk = min(2 * chunk, _MAX_CHUNK)
             self.tick(t, sc.duration)
@@ -706,20 +706,20 @@ class _Run:
                 model.kb, model.cb, sys.mode.rate, self.ddot, self.counts, banked,
             )  # fmt: skip
             self.steps_taken += -(-(P - P0) // unit)
-            rec_t += list((g0 + rec_p[:nrec]) * self.h)
-            rec_s += list(rec_x[:nrec].copy())
+            rec_t.append((g0 + rec_p[:nrec]) * self.h)
+            rec_s.append(rec_x[:nrec].copy())
             if status != 2:
                 break
             s = bank.add(self.system(pattern))
             banked = True
-        return bank.systems[s], g0 * unit + P, status == 1, rec_t, rec_s
+        return bank.systems[s], g0 * unit + P, status == 1, np.concatenate(rec_t), np.vstack(rec_s)
 
     def close(self, sys: System, seg_t: list, seg_x: list) -> None:
         """Store a stretch of one mode, expanded to every body."""
-        X = np.array(seg_x)
+        X = np.vstack(seg_x)
         theta = X[:, : sys.n] @ sys.T.T + self.theta0
         omega = X[:, sys.n :] @ sys.T.T
-        self.segments.append((np.array(seg_t), theta, omega, self.label()))
+        self.segments.append((np.concatenate(seg_t), theta, omega, self.label()))
 
     def label(self) -> str:
         on = sorted(set(self.ideal) | {k for k in self.locked if self.model.joints[k].element})
