@@ -129,6 +129,8 @@ def _brief_contact(x, xn, n, rb, rb0, band, pattern, tau):
         da, db, va, vb = _mesh_ends(j, x, xn, n, rb, rb0)
         # Hermite cubic δ(s), s in [0, 1]: δ' = a s² + b s + c (per unit s)
         ma, mb = va * tau, vb * tau
+        if max(abs(da), abs(db)) + (4.0 / 27.0) * (abs(ma) + abs(mb)) <= band[j]:
+            continue  # |h00|, |h01| ≤ 1 summing to 1 and |h10|, |h11| ≤ 4/27: it cannot leave
         a = 6.0 * (da - db) + 3.0 * (ma + mb)
         b = -6.0 * (da - db) - 4.0 * ma - 2.0 * mb
         c = ma
@@ -320,6 +322,7 @@ def run(
         if _event(x, n, rb, rb0, band, pattern, sr, ssign, lms[s], l1, c1, l_drag,
                   _drag(x, n, drag_i, drag_c), now, delta):  # fmt: skip
             return 1, P, s, 0
+    uc, lm, lc = uconst[s], lms[s], lconst[s]  # this pattern's rows, sliced once
     floor = 0
     hunting = False
     hunt_end = 0
@@ -339,10 +342,10 @@ def run(
         p = P / unit
         counts[0] += 1
         d = _drag(x, n, drag_i, drag_c)
-        _forcing(U, uconst[s], p, span, u0, u1)
+        _forcing(U, uc, p, span, u0, u1)
         _step(x, steps, s, lev, u0, u1, d, z, xn)
-        _locks(lu, lcap, lconst[s], p + span, l1, c1)
-        crossed = _event(xn, n, rb, rb0, band, pattern, sr, ssign, lms[s], l1, c1, l_drag, d,
+        _locks(lu, lcap, lc, p + span, l1, c1)
+        crossed = _event(xn, n, rb, rb0, band, pattern, sr, ssign, lm, l1, c1, l_drag, d,
                          now, delta)  # fmt: skip
         if not crossed and lev < levels:
             crossed = _brief_contact(x, xn, n, rb, rb0, band, pattern, span * h)
@@ -431,8 +434,9 @@ def run(
         if found < 0:
             return 2, P, s, nrec
         s = found
-        _locks(lu, lcap, lconst[s], P / unit, l1, c1)
-        if _event(x, n, rb, rb0, band, pattern, sr, ssign, lms[s], l1, c1, l_drag, d, now, delta):
+        uc, lm, lc = uconst[s], lms[s], lconst[s]  # this pattern's rows, sliced once
+        _locks(lu, lcap, lc, P / unit, l1, c1)
+        if _event(x, n, rb, rb0, band, pattern, sr, ssign, lm, l1, c1, l_drag, d, now, delta):
             return 1, P, s, nrec
     return 0, P, s, nrec
 
