@@ -98,7 +98,8 @@ def _compare(label: str, r, ref, span: tuple[float, float], bodies: list[str]) -
     enc = np.abs(np.diff(r.theta[sel], axis=0) / dt - np.diff(ref.theta, axis=0) / dt)
     print(
         f"{label}: max {err.max() / peak:.2e} of peak |ω| {peak:.4g} rad/s, "
-        f"{_worst(err, ref.t, bodies)}; 99.9th percentile {np.quantile(per_sample, 0.999):.2e}, "
+        f"{_worst(err, ref.t, bodies)}; 99th percentile {np.quantile(per_sample, 0.99):.2e}, "
+        f"99.9th {np.quantile(per_sample, 0.999):.2e}, "
         f"median {np.median(per_sample):.1e}; {(per_sample > 1e-3).sum()} of {len(ref.t)} "
         f"samples over 1e-3; speeds from angles (Δθ/Δt): max {enc.max() / peak:.2e}"
     )

@@ -120,6 +120,16 @@ def _mesh_ends(j, x, xn, n, rb, rb0):
 
 
 @njit(cache=True)
+def _hermite(s, da, ma, db, mb):
+    """The cubic through values da, db and slopes ma, mb (per unit s) at s = 0 and 1."""
+    h00 = 2 * s**3 - 3 * s**2 + 1
+    h10 = s**3 - 2 * s**2 + s
+    h01 = -2 * s**3 + 3 * s**2
+    h11 = s**3 - s**2
+    return h00 * da + h10 * ma + h01 * db + h11 * mb
+
+
+@njit(cache=True)
 def _brief_contact(x, xn, n, rb, rb0, band, pattern, tau):
     """A free mesh (pattern 0 at both ends) that touched within the step: the cubic through
     δ and δ' at the step's ends leaves the dead band between them."""
@@ -146,14 +156,8 @@ def _brief_contact(x, xn, n, rb, rb0, band, pattern, tau):
                 r = -c / b
             else:
                 break
-            if 0.0 < r < 1.0:
-                h00 = 2 * r**3 - 3 * r**2 + 1
-                h10 = r**3 - 2 * r**2 + r
-                h01 = -2 * r**3 + 3 * r**2
-                h11 = r**3 - r**2
-                dm = h00 * da + h10 * ma + h01 * db + h11 * mb
-                if abs(dm) > band[j]:
-                    return True
+            if 0.0 < r < 1.0 and abs(_hermite(r, da, ma, db, mb)) > band[j]:
+                return True
     return False
 
 
@@ -246,11 +250,7 @@ def _crossings(x, xn, n, rb, rb0, band, old, new, tau, r):
         s = (edge - da) / (db - da) if db != da else 0.5
         s = min(max(s, 0.0), 1.0)
         for _ in range(4):
-            h00 = 2 * s**3 - 3 * s**2 + 1
-            h10 = s**3 - 2 * s**2 + s
-            h01 = -2 * s**3 + 3 * s**2
-            h11 = s**3 - s**2
-            g = h00 * da + h10 * ma + h01 * db + h11 * mb - edge
+            g = _hermite(s, da, ma, db, mb) - edge
             dg = (
                 (6 * s**2 - 6 * s) * (da - db)
                 + (3 * s**2 - 4 * s + 1) * ma

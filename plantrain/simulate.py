@@ -249,7 +249,6 @@ class System:
         self.K = self.K_lin + (rc.T * model.kb[contact]) @ rc
         self.C = self.C_lin + (rc.T * model.cb[contact]) @ rc
         self.pattern = np.array(pattern, dtype=np.int64)
-        self._steps: dict[float, tuple] = {}
         self._levels = None
         self._lock = None
         self.h = h
@@ -304,12 +303,8 @@ class Bank:
         self.codes: dict[int, int] = {}
         self._stack: list[np.ndarray] = []
 
-    @staticmethod
-    def code(pattern) -> int:
-        return int(sum((int(v) + 1) * 3**j for j, v in enumerate(pattern)))
-
     def add(self, sys: System) -> int:
-        c = self.code(sys.pattern)
+        c = int(_kernel._code(sys.pattern))  # the key the compiled loop looks patterns up by
         if c in self.codes:
             return self.codes[c]
         k = len(self.systems)
@@ -694,15 +689,18 @@ class _Run:
         P = pos - g0 * unit
         rec_t, rec_s = [], []
         banked = False  # a new contact pattern was just banked: check slip and lock at P
+        rb0 = model.Rb @ self.theta0  # the offsets, fixed while the topology is
+        c0 = -(model.K_lin @ self.theta0) @ sys.T
+        minv = 1.0 / sys.m_r
         while True:
             arrays = bank.arrays(self.theta0)
             P0 = P
             status, P, s, nrec = _kernel.run(
                 x, P, P_end, sys.n, s, *arrays, U, lu, lcap, usrc, scap,
-                sys.rb, model.Rb @ self.theta0, model.band, pattern,
+                sys.rb, rb0, model.band, pattern,
                 sr, ssign, smask, l_drag, sys.drag_i, model.drag_c, self.h,
                 stride * unit, g0 * unit, rec_x, rec_p, self.acc, self.contact_levels,
-                sys.K_lin, sys.C_lin, -(model.K_lin @ self.theta0) @ sys.T, 1.0 / sys.m_r,
+                sys.K_lin, sys.C_lin, c0, minv,
                 model.kb, model.cb, sys.mode.rate, self.ddot, self.counts, banked,
             )  # fmt: skip
             self.steps_taken += -(-(P - P0) // unit)

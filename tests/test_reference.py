@@ -63,12 +63,9 @@ def window(request, tmp_path_factory):
 
 
 def test_plantrain_matches_reference(window):
-    """Every body's speed within 1e-3 of the run's peak speed, at every sample of the window.
-
-    Measured with the file's settings (step 0.2 ms, contact refinement 5, event resolution
-    10): 7e-5 of the peak at worst, in the rattle after the break-away (reversal window),
-    5e-7 in the shift window.
-    """
+    """Every body's speed within 1e-3 of the run's peak speed, at every sample of the window,
+    with the file's settings (step 0.2 ms, contact refinement 5, event resolution 10); the
+    same comparison over 0–3 s is in benchmarks/bench_shift.py, part (b)."""
     name, t, w_pt, w_ref, bodies, peak = window
     err = np.abs(w_pt - w_ref)
     worst, tol = float(err.max()), 1e-3 * peak

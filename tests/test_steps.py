@@ -14,7 +14,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from plantrain.linalg import null_space
+from plantrain.linalg import expm, null_space
 from plantrain.scenario import load_scenario
 from plantrain.simulate import Mode, System, build_model
 
@@ -30,21 +30,44 @@ def system():
     return System(model, mode, (1,) * len(model.band), 2e-4)
 
 
-def test_a_rigid_rotation_deflects_no_mesh(system):
-    """x = [300 rad along each rigid mode; 0]: K·r = 0, so exp(A·τ)·x = x exactly. Every
-    level's Φ must keep the mesh deflections below 1e-13 m: 4e-15 m is what rounding leaves;
-    Φ squared up from the finest step without care deflects them by 2e-11 m (20 mN)."""
-    steps = system.levels(LEVELS)
+def _rigid_states(system):
+    """x = [300 rad along each rigid mode; 0]: K·r = 0, so exp(A·τ)·x = x exactly."""
     n = system.n
     rigid = null_space(system.K, n)
     assert rigid.shape[1] >= 1
-    for r in rigid.T:
-        x = np.concatenate([300.0 * r, np.zeros(n)])
+    return [np.concatenate([300.0 * r, np.zeros(n)]) for r in rigid.T]
+
+
+def test_a_rigid_rotation_deflects_no_mesh(system):
+    """Every level's Φ must keep the mesh deflections of a rigid rotation below 1e-13 m
+    (about 4e-15 m is what rounding leaves)."""
+    steps = system.levels(LEVELS)
+    n = system.n
+    for x in _rigid_states(system):
         for k in range(LEVELS + 1):
             xn = steps[k, :, : 2 * n] @ x
             deflection = system.rb @ xn[:n] - system.rb @ x[:n]
             assert np.abs(deflection).max() < 1e-13, (k, np.abs(deflection).max())
             assert np.abs(xn[n:]).max() < 1e-7, k  # speed from rounding a 300-rad angle: 1e-8
+
+
+def test_squaring_phi_itself_would_deflect_the_meshes(system):
+    """The same check on Φ squared up as a whole matrix in (θ, θ̇) from expm at the finest
+    step: its deflections exceed 1e-12 m (1.5e-11 m here, about 15 mN of mesh force), so the
+    test above tells the two apart."""
+    n = system.n
+    tau = system.h / 2**LEVELS
+    A = np.zeros((2 * n, 2 * n))
+    A[:n, n:] = np.eye(n)
+    A[n:, :n] = -system.K / system.m_r[:, None]
+    A[n:, n:] = -system.C / system.m_r[:, None]
+    phi = expm(A * tau)
+    for _ in range(LEVELS):
+        phi = phi @ phi
+    worst = max(
+        np.abs(system.rb @ (phi @ x)[:n] - system.rb @ x[:n]).max() for x in _rigid_states(system)
+    )
+    assert worst > 1e-12, worst
 
 
 def test_two_steps_of_a_level_are_one_of_the_level_above(system):
