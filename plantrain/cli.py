@@ -19,7 +19,7 @@ import numpy as np
 from . import presets
 from .api import load
 from .assembly import assemble, reduce
-from .errors import ConfigError, PlantrainError, TopologyError
+from .errors import ConfigError, ModelError, PlantrainError, TopologyError
 from .graph import build_graph, edges_of
 from .topology import merge
 
@@ -572,7 +572,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         for issue in exc.issues:
             print("error: " + issue.format(), file=sys.stderr)
         return EXIT_INPUT
-    except (TopologyError, _UsageError) as exc:
+    except (TopologyError, ModelError, _UsageError) as exc:
         print(f"error: {exc}", file=sys.stderr)
         return EXIT_INPUT
     except BrokenPipeError:

@@ -60,5 +60,11 @@ class TopologyError(PlantrainError):
     """A clutch state or graph that the requested analysis cannot handle."""
 
 
+class ModelError(PlantrainError):
+    """A valid file that cannot be run as asked: the run grew non-finite (an unstable
+    model), or the work it asks for is too large. The command line exits 2: the user's
+    input, not plantrain, has to change."""
+
+
 class SolverError(PlantrainError):
     """A numerical solve that failed."""
