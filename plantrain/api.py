@@ -4,10 +4,11 @@ from __future__ import annotations
 
 import difflib
 from pathlib import Path
+from typing import Any
 
 from . import presets
 from .errors import ConfigError, Issue
-from .io import load_yaml, read_yaml
+from .io import SourceMap, load_yaml, read_yaml
 from .schema import Transmission, parse_transmission
 
 
@@ -27,13 +28,34 @@ def resolve(source: str | Path) -> Path:
     )
 
 
+def is_scenario(data: Any) -> bool:
+    """Whether parsed YAML is a scenario (it names a transmission) rather than a transmission."""
+    return isinstance(data, dict) and "transmission" in data and "bodies" not in data
+
+
+def _transmission(data: Any, smap: SourceMap) -> Transmission:
+    if is_scenario(data):
+        raise ConfigError(
+            [
+                smap.issue(
+                    "this is a scenario, not a transmission",
+                    ("transmission",),
+                    f"run it with `plantrain simulate {smap.file}`; the transmission it "
+                    "names is the one to give here",
+                    at_key=True,
+                )
+            ]
+        )
+    return parse_transmission(data, smap)
+
+
 def load(source: str | Path) -> Transmission:
     """Read and validate a transmission from a YAML path or a preset name."""
     data, smap = read_yaml(resolve(source))
-    return parse_transmission(data, smap)
+    return _transmission(data, smap)
 
 
 def loads(text: str, name: str = "<string>") -> Transmission:
     """Validate a transmission from YAML text."""
     data, smap = load_yaml(text, name)
-    return parse_transmission(data, smap)
+    return _transmission(data, smap)

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 import os
 import sys
 import traceback
@@ -19,11 +20,16 @@ import numpy as np
 from . import presets
 from .api import load
 from .assembly import assemble, reduce
-from .errors import ConfigError, ModelError, PlantrainError, TopologyError
+from .errors import ConfigError, ModelError, OutputError, PlantrainError, TopologyError
 from .graph import build_graph, edges_of
+from .limits import too_many_coordinates, too_many_harmonics
+from .outputs import check_outputs, replacing
 from .topology import merge
 
 EXIT_OK, EXIT_INTERNAL, EXIT_INPUT = 0, 1, 2
+
+#: shift elements beyond which `modes` asks for --state instead of enumerating 2**n states
+MAX_ENUMERATED_ELEMENTS = 16
 
 
 class _UsageError(Exception):
@@ -39,9 +45,19 @@ def _matrix(a: np.ndarray) -> list[list[float]]:
     return [[float(x) for x in row] for row in a]
 
 
-def _print_warnings(t) -> None:
-    for w in t.warnings:
-        print("warning: " + w.format(), file=sys.stderr)
+def _print_warnings(*sources) -> None:
+    for source in sources:
+        for w in source.warnings:
+            print("warning: " + w.format(), file=sys.stderr)
+
+
+def _model_graph(t, planets: str = "lumped"):
+    """The graph of ``t``; one coordinate per planet only where that model stays tractable."""
+    if planets == "individual":
+        too_much = too_many_coordinates(t)
+        if too_much is not None:
+            raise _UsageError(f"{too_much.message}\n    hint: {too_much.hint}")
+    return build_graph(t, planets=planets)
 
 
 # ------------------------------------------------------------------------------ commands
@@ -55,19 +71,19 @@ def cmd_presets(args: argparse.Namespace) -> int:
 
 
 def cmd_validate(args: argparse.Namespace) -> int:
-    from .api import resolve
-    from .scenario import load_scenario
+    from .api import is_scenario, resolve
+    from .io import read_yaml
+    from .scenario import parse_scenario
+    from .schema import parse_transmission
 
-    path = resolve(args.source)
-    if path.exists() and "\ntransmission:" in "\n" + path.read_text(
-        encoding="utf-8", errors="replace"
-    ):
-        sc, t = load_scenario(path)
-        _print_warnings(t)
-        print(f"ok: {path}: scenario '{sc.title}' on '{t.title}', {sc.duration:g} s, "
+    data, smap = read_yaml(resolve(args.source))
+    if is_scenario(data):
+        sc, t = parse_scenario(data, smap)
+        _print_warnings(t, sc)
+        print(f"ok: {smap.file}: scenario '{sc.title}' on '{t.title}', {sc.duration:g} s, "
               f"{len(sc.schedule)} scheduled events")  # fmt: skip
         return EXIT_OK
-    t = load(args.source)
+    t = parse_transmission(data, smap)
     _print_warnings(t)
     n_sets = len(t.planetary_sets)
     print(
@@ -81,7 +97,7 @@ def cmd_validate(args: argparse.Namespace) -> int:
 def cmd_matrices(args: argparse.Namespace) -> int:
     t = load(args.source)
     _print_warnings(t)
-    g = build_graph(t, planets=args.planets)
+    g = _model_graph(t, args.planets)
     system = reduce(assemble(g), merge(g, args.engage))
     if args.json:
         _emit_json(
@@ -131,7 +147,9 @@ def _positive(kind: type, name: str):
         try:
             value = kind(text)
         except ValueError:
-            raise argparse.ArgumentTypeError(f"'{text}' is not {name}") from None
+            raise argparse.ArgumentTypeError(f"'{text[:40]}' is not {name}") from None
+        if not math.isfinite(value):
+            raise argparse.ArgumentTypeError(f"'{text}' is not a finite number")
         if not value > 0:
             raise argparse.ArgumentTypeError(f"'{text}' must be > 0")
         return value
@@ -149,13 +167,22 @@ def cmd_modes(args: argparse.Namespace) -> int:
 
     t = load(args.source)
     _print_warnings(t)
+    check_outputs([args.csv], [t.source])
     g = build_graph(t)
     only = [_parse_state(s) for s in args.state] if args.state else None
+    if only is None and len(t.elements) > MAX_ENUMERATED_ELEMENTS:
+        raise _UsageError(
+            f"{t.source} has {len(t.elements)} shift elements: {2 ** len(t.elements)} clutch "
+            f"states, more than the full enumeration handles ({MAX_ENUMERATED_ELEMENTS} "
+            "elements)\n    hint: analyse the states you mean with --state, e.g. "
+            f"--state {','.join(t.element_ids[:2])}"
+        )
     results = analyse_all(g, only)
     table = gear_table(results)
     shown = results if (args.all or only is not None) else [r for r in results if r.is_drive]
     if args.csv:
-        report.write_gear_csv(table, args.csv)
+        with replacing(args.csv) as tmp:
+            report.write_gear_csv(table, tmp)
     if args.json:
         counts = {m.id: m.count for m in edges_of(g, "mesh")}
         _emit_json(
@@ -188,8 +215,10 @@ def cmd_draw(args: argparse.Namespace) -> int:
 
     t = load(args.source)
     _print_warnings(t)
-    g = build_graph(t, planets=args.planets)
-    draw_topology(t, g, args.engage, args.output)
+    check_outputs([args.output], [t.source])
+    g = _model_graph(t, args.planets)
+    with replacing(args.output) as tmp:
+        draw_topology(t, g, args.engage, tmp)
     print(f"wrote {args.output}")
     return EXIT_OK
 
@@ -241,7 +270,7 @@ def cmd_modal(args: argparse.Namespace) -> int:
 
     t = load(args.source)
     _print_warnings(t)
-    g = build_graph(t, planets=args.planets)
+    g = _model_graph(t, args.planets)
     full = assemble(g)
     if args.all_gears:
         if args.engage:
@@ -299,6 +328,8 @@ def _speed_range(text: str) -> tuple[float, float]:
         lo, hi = (float(x) for x in raw.split(":"))
     except ValueError:
         raise _UsageError(f"--speed '{text}': write LOW:HIGH in rpm, e.g. 0:6000rpm") from None
+    if not (math.isfinite(lo) and math.isfinite(hi)):
+        raise _UsageError(f"--speed '{text}': give finite speeds in rpm, e.g. 0:6000rpm")
     if not 0 <= lo < hi:
         raise _UsageError(f"--speed '{text}': need 0 <= LOW < HIGH")
     return lo, hi
@@ -311,6 +342,10 @@ def cmd_campbell(args: argparse.Namespace) -> int:
 
     t = load(args.source)
     _print_warnings(t)
+    check_outputs([args.output], [t.source])
+    too_much = too_many_harmonics(args.harmonics)
+    if too_much is not None:
+        raise _UsageError(f"{too_much.message}\n    hint: {too_much.hint}")
     g = build_graph(t)
     lo_hi = _speed_range(args.speed)
     full = assemble(g)
@@ -387,7 +422,8 @@ def cmd_campbell(args: argparse.Namespace) -> int:
     if args.output:
         name, r, orders, freqs, found = report_all[0]
         title = f"{t.title}\ngear {name}: {' '.join(r.engaged)}"
-        plot_campbell(orders, freqs, found, lo_hi, args.harmonics, title, args.output)
+        with replacing(args.output) as tmp:
+            plot_campbell(orders, freqs, found, lo_hi, args.harmonics, title, tmp)
         if not args.json:
             print(f"\nCampbell diagram of gear {name} written to {args.output}")
     return EXIT_OK
@@ -398,14 +434,17 @@ def cmd_simulate(args: argparse.Namespace) -> int:
     from .simulate import simulate
 
     sc, t = load_scenario(args.scenario)
-    _print_warnings(t)
+    _print_warnings(t, sc)
+    check_outputs([args.output, args.plot], sc.inputs)
     result = simulate(sc, t, progress=not args.quiet)
     if args.output:
-        result.write_csv(args.output)
+        with replacing(args.output) as tmp:
+            result.write_csv(tmp)
     if args.plot:
         from .plot import plot_simulation
 
-        plot_simulation(t, result, args.plot)
+        with replacing(args.plot) as tmp:
+            plot_simulation(t, result, tmp)
     if args.json:
         _emit_json(
             {
@@ -572,16 +611,13 @@ def main(argv: Sequence[str] | None = None) -> int:
         for issue in exc.issues:
             print("error: " + issue.format(), file=sys.stderr)
         return EXIT_INPUT
-    except (TopologyError, ModelError, _UsageError) as exc:
+    except (TopologyError, ModelError, OutputError, _UsageError) as exc:
         print(f"error: {exc}", file=sys.stderr)
         return EXIT_INPUT
     except BrokenPipeError:
         return EXIT_OK
-    except OSError as exc:  # an output file that cannot be written: the user's path
-        print(
-            f"error: cannot write {exc.filename or 'the output'}: {exc.strerror or exc}",
-            file=sys.stderr,
-        )
+    except OSError as exc:  # a file of the user's that the system refused
+        print(f"error: {exc.filename or 'a file'}: {exc.strerror or exc}", file=sys.stderr)
         return EXIT_INPUT
     except PlantrainError as exc:
         print(f"error: {exc}", file=sys.stderr)

@@ -10,6 +10,12 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 
+def shorten(text: object, limit: int = 40) -> str:
+    """A user's value as it may appear in a message: a 10 000-digit number is not echoed."""
+    text = str(text)
+    return text if len(text) <= limit else text[: limit - 1] + "…"
+
+
 class PlantrainError(Exception):
     """Base class of every error plantrain raises on purpose."""
 
@@ -42,7 +48,10 @@ class Issue:
             where += f":{self.line}"
             if self.column is not None:
                 where += f":{self.column}"
-        text = f"{where}: {self.field}: {self.message}"
+        # a field path belongs to a YAML document; a table or a folder has none
+        yaml_file = self.file is None or self.file.lower().endswith((".yaml", ".yml"))
+        field = f"{self.field}: " if self.path or yaml_file else ""
+        text = f"{where}: {field}{self.message}"
         if self.hint:
             text += f"\n    hint: {self.hint}"
         return text
@@ -64,6 +73,14 @@ class ModelError(PlantrainError):
     """A valid file that cannot be run as asked: the run grew non-finite (an unstable
     model), or the work it asks for is too large. The command line exits 2: the user's
     input, not plantrain, has to change."""
+
+
+class OutputError(PlantrainError):
+    """An output file that may not or cannot be written (the command line exits 2)."""
+
+    def __init__(self, message: str, hint: str | None = None):
+        self.hint = hint
+        super().__init__(message + (f"\n    hint: {hint}" if hint else ""))
 
 
 class SolverError(PlantrainError):

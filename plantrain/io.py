@@ -14,9 +14,17 @@ from typing import Any
 
 import yaml
 
-from .errors import ConfigError, Issue
+from .errors import ConfigError, Issue, shorten
 
 Path_ = tuple[str | int, ...]
+
+# A transmission or scenario is a few hundred values nested a few levels deep; these bounds
+# are far beyond any real file and stop an alias bomb (anchors that refer to anchors that
+# refer to anchors...) or a file of 100 000 `[` before they exhaust memory or the stack.
+MAX_DEPTH = 64
+MAX_VALUES = 100_000
+
+_PLAIN_COLLECTION_TAGS = ("tag:yaml.org,2002:map", "tag:yaml.org,2002:seq")
 
 
 @dataclass
@@ -49,8 +57,25 @@ class SourceMap:
         return Issue(message, tuple(path), self.file, line, column, hint)
 
 
+class _TooDeep(Exception):
+    def __init__(self, mark: yaml.Mark):
+        self.mark = mark
+
+
 class _Loader(yaml.SafeLoader):
-    """SafeLoader with YAML 1.2 floats (``1e8`` is a number) and no yes/no booleans."""
+    """SafeLoader with YAML 1.2 floats (``1e8`` is a number), no yes/no booleans, and a
+    bound on nesting depth (the composer recurses once per level)."""
+
+    _depth = 0
+
+    def compose_node(self, parent, index):  # type: ignore[override]
+        self._depth += 1
+        try:
+            if self._depth > MAX_DEPTH:
+                raise _TooDeep(self.peek_event().start_mark)
+            return super().compose_node(parent, index)
+        finally:
+            self._depth -= 1
 
 
 # YAML 1.1 reads ``2.56e8`` as a string and ``on``/``no`` as booleans; engineers write
@@ -71,6 +96,11 @@ _Loader.add_implicit_resolver(
 )
 
 
+def _tag_text(tag: str) -> str:
+    """``tag:yaml.org,2002:omap`` as the user wrote it: ``!!omap``."""
+    return shorten(tag.replace("tag:yaml.org,2002:", "!!"))
+
+
 def _pos(mark: yaml.Mark) -> tuple[int, int]:
     return (mark.line + 1, mark.column + 1)
 
@@ -85,22 +115,51 @@ def _scalar(node: yaml.Node, path: Path_, smap: SourceMap, loader: _Loader) -> A
         raise ConfigError(
             [
                 Issue(
-                    f"cannot read {node.value!r} as {tag}",
+                    f"cannot read {shorten(repr(node.value))} as {tag}",
                     path,
                     smap.file,
                     line,
                     col,
-                    "drop the `!!` tag and write a plain value",
+                    "write a plain number of sensible length or a text, without `!!` tags",
                 )
             ]
         ) from None
 
 
+def _located(message: str, node: yaml.Node, path: Path_, smap: SourceMap, hint: str) -> ConfigError:
+    line, col = _pos(node.start_mark)
+    return ConfigError([Issue(message, path, smap.file, line, col, hint)])
+
+
 def _construct(
-    node: yaml.Node, path: Path_, smap: SourceMap, loader: _Loader, active: frozenset = frozenset()
+    node: yaml.Node,
+    path: Path_,
+    smap: SourceMap,
+    loader: _Loader,
+    active: frozenset = frozenset(),
+    count: list[int] | None = None,
 ) -> Any:
+    count = count if count is not None else [0]
+    count[0] += 1
+    if count[0] > MAX_VALUES:
+        raise _located(
+            f"the file expands to more than {MAX_VALUES} values",
+            node,
+            path,
+            smap,
+            "aliases (`*name`) that repeat anchors holding further aliases multiply the "
+            "data; write the values out or use fewer nested aliases",
+        )
     smap.values[path] = _pos(node.start_mark)
     if isinstance(node, (yaml.MappingNode, yaml.SequenceNode)):
+        if node.tag not in _PLAIN_COLLECTION_TAGS:
+            raise _located(
+                f"the tag {_tag_text(node.tag)} is not allowed here",
+                node,
+                path,
+                smap,
+                "drop the `!!` or `!` tag: plain mappings and lists only",
+            )
         if id(node) in active:
             line, col = _pos(node.start_mark)
             raise ConfigError(
@@ -119,10 +178,25 @@ def _construct(
     if isinstance(node, yaml.MappingNode):
         out: dict[Any, Any] = {}
         for key_node, value_node in node.value:
+            if key_node.tag == "tag:yaml.org,2002:merge":
+                raise _located(
+                    "merge keys (`<<:`) are not supported",
+                    key_node,
+                    path,
+                    smap,
+                    "write the fields out; an anchor (`&name`) may still be reused whole "
+                    "with `*name`",
+                )
             key = _scalar(key_node, path, smap, loader)
             if not isinstance(key, (str, int)):
                 raise ConfigError(
-                    [smap.issue(f"a key must be a name, not {key!r}", path, "write `name: value`")]
+                    [
+                        smap.issue(
+                            f"a key must be a name, not {shorten(repr(key))}",
+                            path,
+                            "write `name: value`",
+                        )
+                    ]
                 )
             key = str(key)
             sub = (*path, key)
@@ -141,10 +215,12 @@ def _construct(
                     ]
                 )
             smap.keys[sub] = _pos(key_node.start_mark)
-            out[key] = _construct(value_node, sub, smap, loader, active)
+            out[key] = _construct(value_node, sub, smap, loader, active, count)
         return out
     if isinstance(node, yaml.SequenceNode):
-        return [_construct(v, (*path, i), smap, loader, active) for i, v in enumerate(node.value)]
+        return [
+            _construct(v, (*path, i), smap, loader, active, count) for i, v in enumerate(node.value)
+        ]
     return _scalar(node, path, smap, loader)
 
 
@@ -158,13 +234,28 @@ def load_yaml(text: str, file: str = "<input>") -> tuple[Any, SourceMap]:
         if node is None:
             raise ConfigError([Issue("the file is empty", (), file, 1, 1, "see docs/yaml.md")])
         data = _construct(node, (), smap, loader)
+    except _TooDeep as exc:
+        line, col = _pos(exc.mark)
+        raise ConfigError(
+            [
+                Issue(
+                    f"the data is nested more than {MAX_DEPTH} levels deep",
+                    (),
+                    file,
+                    line,
+                    col,
+                    "a transmission or scenario needs a few levels; check for unclosed "
+                    "or repeated `[` and `{`",
+                )
+            ]
+        ) from None
     except yaml.MarkedYAMLError as exc:
         mark = exc.problem_mark or exc.context_mark
         # "could not find expected ':'" is noticed on the line after the key that lacks it
         if exc.context == "while scanning a simple key" and exc.context_mark:
             mark = exc.context_mark
         line, col = _pos(mark) if mark else (None, None)
-        problem = exc.problem or str(exc)
+        problem = shorten(exc.problem or str(exc), 200)
         if exc.context:
             context = exc.context
             if exc.context_mark and exc.context_mark is not mark:
@@ -203,17 +294,41 @@ def load_yaml(text: str, file: str = "<input>") -> tuple[Any, SourceMap]:
     return data, smap
 
 
-def read_yaml(path: str | Path) -> tuple[Any, SourceMap]:
-    """Read a YAML file; a missing or unreadable file is a :class:`ConfigError`."""
+def read_text(path: str | Path, what: str = "file") -> str:
+    """The UTF-8 text of a user's file; a missing, unreadable or non-UTF-8 file is a
+    :class:`ConfigError` (the last at the line and column of the first bad byte)."""
     path = Path(path)
     try:
-        text = path.read_text(encoding="utf-8")
+        raw = path.read_bytes()
+    except IsADirectoryError:
+        raise ConfigError(
+            [Issue(f"'{path}' is a folder, not a {what}", (), str(path), hint="give a file")]
+        ) from None
     except OSError as exc:
         raise ConfigError(
-            [Issue(f"cannot read the file: {exc.strerror}", (), str(path), hint="check the path")]
+            [Issue(f"cannot read the {what}: {exc.strerror}", (), str(path), hint="check the path")]
         ) from None
-    except UnicodeDecodeError:
+    try:
+        return raw.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        before = raw[: exc.start]
+        line = before.count(b"\n") + 1
+        col = len(before[before.rfind(b"\n") + 1 :].decode("utf-8", errors="replace")) + 1
         raise ConfigError(
-            [Issue("the file is not UTF-8 text", (), str(path), hint="save it as UTF-8")]
+            [
+                Issue(
+                    f"the {what} is not UTF-8 text (byte 0x{raw[exc.start]:02x})",
+                    (),
+                    str(path),
+                    line,
+                    col,
+                    "save it as UTF-8 (an editor's 'save with encoding'; Latin-1 and "
+                    "Windows-1252 files need converting)",
+                )
+            ]
         ) from None
-    return load_yaml(text, str(path))
+
+
+def read_yaml(path: str | Path) -> tuple[Any, SourceMap]:
+    """Read a YAML file; a missing or unreadable file is a :class:`ConfigError`."""
+    return load_yaml(read_text(path), str(path))

@@ -13,16 +13,20 @@ from pathlib import Path
 from typing import Annotated, Any, Literal
 
 import numpy as np
-from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
+from pydantic import BaseModel, ConfigDict, Field, PrivateAttr, ValidationError, model_validator
 
 from .api import load, resolve
-from .errors import ConfigError, Issue
-from .io import SourceMap, read_yaml
+from .errors import ConfigError, Issue, shorten
+from .io import SourceMap, read_text, read_yaml
+from .limits import run_work
 from .schema import Id, NonNegative, Positive, Transmission, _close, _pydantic_issues
 
 
 class _Model(BaseModel):
-    model_config = ConfigDict(extra="forbid", frozen=True, populate_by_name=True)
+    # every number a scenario gives enters the integration: `.nan` and `.inf` are refused
+    model_config = ConfigDict(
+        extra="forbid", frozen=True, populate_by_name=True, allow_inf_nan=False
+    )
 
 
 class ConstantTorque(_Model):
@@ -186,6 +190,19 @@ class Scenario(_Model):
     elements: dict[Id, ElementModel] = Field(default_factory=dict)
     schedule: list[ScheduleEvent] = Field(default_factory=list)
 
+    _warnings: list[Issue] = PrivateAttr(default_factory=list)
+    _inputs: list[str] = PrivateAttr(default_factory=list)
+
+    @property
+    def warnings(self) -> list[Issue]:
+        """Oddities of the scenario itself (the transmission keeps its own)."""
+        return list(self._warnings)
+
+    @property
+    def inputs(self) -> list[str]:
+        """Every file read to build this scenario: itself, its transmission, its tables."""
+        return list(self._inputs)
+
 
 def parse_scenario(data: Any, smap: SourceMap) -> tuple[Scenario, Transmission]:
     """Validate a scenario and load the transmission it names."""
@@ -290,12 +307,53 @@ def parse_scenario(data: Any, smap: SourceMap) -> tuple[Scenario, Transmission]:
         )
     if sc.step * 2 > sc.duration:
         errors.append(smap.issue("the step is longer than half the run", ("step",)))
+    too_much = run_work(sc.duration, sc.step, sc.sample_rate, len(t.bodies))
+    if too_much is not None:
+        name, why = too_much
+        errors.append(smap.issue(why.message, (name,), why.hint))
+    tables = []
     for i, spec in enumerate(sc.torques):
         if isinstance(spec, TableTorque):
             errors += _load_table(spec, here, smap, ("torques", i, "file"))
+            tables.append(str(here / spec.file))
     if errors:
         raise ConfigError(errors)
+    sc._inputs = [smap.file, t.source, *tables]
+    sc._warnings = _state_warnings(sc, t, smap)
     return sc, t
+
+
+def _state_warnings(sc: Scenario, t: Transmission, smap: SourceMap) -> list[Issue]:
+    """The clutch states a run starts and ends in should be gears: a neutral start or end
+    is usually a schedule that engages too little, a locked one a tie-up."""
+    from .graph import build_graph
+    from .kinematics import analyse_state, rigid_model
+
+    engaged = set(sc.initial_engaged)
+    marks = [(("initial_engaged",), frozenset(engaged), "starts")]
+    for i, ev in enumerate(sc.schedule):
+        engaged = (engaged | set(ev.engage)) - set(ev.release)
+        marks.append((("schedule", i), frozenset(engaged), "ends"))
+    chosen = [marks[0]] + ([marks[-1]] if len(marks) > 1 else [])
+    if not sc.torques and not sc.initial_speeds:
+        return []
+    rm = rigid_model(build_graph(t))
+    out = []
+    for path, state, when in chosen:
+        r = analyse_state(rm, sorted(state))
+        if r.is_drive:
+            continue
+        names = ", ".join(sorted(state)) or "no element"
+        out.append(
+            smap.issue(
+                f"the run {when} with {names} engaged: a {r.kind} state, not a gear",
+                path,
+                "check the schedule; `plantrain modes FILE --all` lists every state and its kind"
+                if r.kind == "neutral"
+                else "a locked state holds input and output still; the run will stall",
+            )
+        )
+    return out
 
 
 def _mesh_ids(t: Transmission) -> list[str]:
@@ -304,23 +362,45 @@ def _mesh_ids(t: Transmission) -> list[str]:
 
 
 def _load_table(spec: TableTorque, here: Path, smap: SourceMap, path) -> list[Issue]:
+    """Read a torque table: every problem is located at its own line of the CSV."""
     file = here / spec.file
     try:
-        with open(file, newline="", encoding="utf-8") as fh:
-            rows = [r for r in csv.reader(fh) if r and not r[0].lstrip().startswith("#")]
-    except OSError as exc:
-        return [smap.issue(f"cannot read '{file}': {exc.strerror}", path, "give a CSV path")]
-    try:
-        if rows and not _is_number(rows[0][0]):
-            rows = rows[1:]  # a header
-        times = np.array([float(r[0]) for r in rows])
-        values = np.array([float(r[1]) for r in rows])
-    except (ValueError, IndexError):
-        return [smap.issue(f"'{file}' is not two numeric columns", path, "columns: time, torque")]
-    if len(times) < 2 or np.any(np.diff(times) <= 0):
+        text = read_text(file, "torque table")
+    except ConfigError as exc:
+        return [smap.issue(f"cannot use the torque table '{file}'", path)] + exc.issues
+    rows = [
+        (n, r)
+        for n, r in enumerate(csv.reader(text.splitlines()), 1)
+        if r and r[0].strip() and not r[0].lstrip().startswith("#")
+    ]
+    if rows and not _is_number(rows[0][1][0]):
+        rows = rows[1:]  # a header
+    times, values = [], []
+    for n, row in rows:
+        cells = [c.strip() for c in row]
+        if len(cells) < 2:
+            return [_table_issue(file, n, 1, "a row needs two cells: time, torque")]
+        for k, cell in enumerate(cells[:2]):
+            column = len(",".join(row[:k])) + (1 if k else 0) + 1
+            what = ("time [s]", "torque [N·m]")[k]
+            if not _is_number(cell):
+                return [_table_issue(file, n, column, f"{shorten(repr(cell))} is not a {what}")]
+            if not math.isfinite(float(cell)):
+                return [_table_issue(file, n, column, f"{what} {cell!r} is not finite")]
+        times.append(float(cells[0]))
+        values.append(float(cells[1]))
+        if len(times) > 1 and times[-1] <= times[-2]:
+            return [_table_issue(file, n, 1, "times must rise from row to row")]
+    if len(times) < 2:
         return [smap.issue(f"'{file}': need two or more rows with rising times", path)]
-    spec._times, spec._values = times, values
+    spec._times, spec._values = np.array(times), np.array(values)
     return []
+
+
+def _table_issue(file: Path, line: int, column: int, message: str) -> Issue:
+    return Issue(
+        message, (), str(file), line, column, "columns: time [s], torque [N·m]; finite numbers"
+    )
 
 
 def _is_number(text: str) -> bool:
@@ -332,6 +412,22 @@ def _is_number(text: str) -> bool:
 
 
 def load_scenario(path: str | Path) -> tuple[Scenario, Transmission]:
+    """Read a scenario file and the transmission it names."""
+    from . import presets
+
+    if not Path(path).exists() and presets.path(str(path)) is not None:
+        raise ConfigError(
+            [
+                Issue(
+                    f"'{path}' is a transmission preset, not a scenario",
+                    (),
+                    str(path),
+                    hint="simulate runs a scenario file that names the transmission "
+                    f"(`transmission: {path}`) and gives torques and a schedule; "
+                    "see configs/ev_mst_upshifts.yaml and docs/simulation.md",
+                )
+            ]
+        )
     data, smap = read_yaml(path)
     return parse_scenario(data, smap)
 

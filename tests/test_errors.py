@@ -243,7 +243,7 @@ MINIMAL = GOOD.read_text(encoding="utf-8")
         (
             "  - {id: sun1, kind: sun, inertia: 1.0e-4}",
             "  - {<<: {kind: sun}, id: sun1, inertia: 1.0e-4}",
-            "YAML error",
+            "merge keys",
         ),
     ],
     ids=["bad-tag", "recursive-alias", "control-char", "merge-key"],
