@@ -131,25 +131,41 @@ def _located(message: str, node: yaml.Node, path: Path_, smap: SourceMap, hint: 
     return ConfigError([Issue(message, path, smap.file, line, col, hint)])
 
 
+def _first_too_large(root: yaml.Node) -> yaml.Node | None:
+    """The first collection (in post-order: the innermost) that expands, through aliases,
+    to more than MAX_VALUES values; shared nodes are counted once per use, as construction
+    would, but measured once."""
+    memo: dict[int, int] = {}
+    found: list[yaml.Node] = []
+
+    def size(node: yaml.Node, depth: int) -> int:
+        if not isinstance(node, (yaml.MappingNode, yaml.SequenceNode)):
+            return 1
+        if id(node) in memo:
+            return memo[id(node)]
+        if depth > MAX_DEPTH:  # too deep (or an alias cycle): `_construct` says which
+            return 1
+        memo[id(node)] = 1  # a cycle counts once; `_construct` refuses it
+        kids = node.value if isinstance(node, yaml.SequenceNode) else [v for _, v in node.value]
+        total = 1 + sum(size(k, depth + 1) for k in kids)
+        memo[id(node)] = total
+        if total > MAX_VALUES and not found:
+            found.append(node)
+        return total
+
+    size(root, 0)
+    return found[0] if found else None
+
+
 def _construct(
     node: yaml.Node,
     path: Path_,
     smap: SourceMap,
     loader: _Loader,
     active: frozenset = frozenset(),
-    count: list[int] | None = None,
 ) -> Any:
-    count = count if count is not None else [0]
-    count[0] += 1
-    if count[0] > MAX_VALUES:
-        raise _located(
-            f"the file expands to more than {MAX_VALUES} values",
-            node,
-            path,
-            smap,
-            "aliases (`*name`) that repeat anchors holding further aliases multiply the "
-            "data; write the values out or use fewer nested aliases",
-        )
+    if len(path) > MAX_DEPTH:
+        raise _TooDeep(node.start_mark)
     smap.values[path] = _pos(node.start_mark)
     if isinstance(node, (yaml.MappingNode, yaml.SequenceNode)):
         if node.tag not in _PLAIN_COLLECTION_TAGS:
@@ -215,12 +231,10 @@ def _construct(
                     ]
                 )
             smap.keys[sub] = _pos(key_node.start_mark)
-            out[key] = _construct(value_node, sub, smap, loader, active, count)
+            out[key] = _construct(value_node, sub, smap, loader, active)
         return out
     if isinstance(node, yaml.SequenceNode):
-        return [
-            _construct(v, (*path, i), smap, loader, active, count) for i, v in enumerate(node.value)
-        ]
+        return [_construct(v, (*path, i), smap, loader, active) for i, v in enumerate(node.value)]
     return _scalar(node, path, smap, loader)
 
 
@@ -233,6 +247,23 @@ def load_yaml(text: str, file: str = "<input>") -> tuple[Any, SourceMap]:
         node = loader.get_single_node()
         if node is None:
             raise ConfigError([Issue("the file is empty", (), file, 1, 1, "see docs/yaml.md")])
+        big = _first_too_large(node)
+        if big is not None:
+            line, col = _pos(big.start_mark)
+            raise ConfigError(
+                [
+                    Issue(
+                        f"this collection expands, through aliases, to more than {MAX_VALUES} "
+                        "values",
+                        (),
+                        file,
+                        line,
+                        col,
+                        "aliases (`*name`) to anchors that hold further aliases multiply the "
+                        "data; write the values out or nest fewer aliases",
+                    )
+                ]
+            )
         data = _construct(node, (), smap, loader)
     except _TooDeep as exc:
         line, col = _pos(exc.mark)
@@ -245,7 +276,7 @@ def load_yaml(text: str, file: str = "<input>") -> tuple[Any, SourceMap]:
                     line,
                     col,
                     "a transmission or scenario needs a few levels; check for unclosed "
-                    "or repeated `[` and `{`",
+                    "or repeated `[` and `{`, or aliases (`*name`) nested in aliases",
                 )
             ]
         ) from None

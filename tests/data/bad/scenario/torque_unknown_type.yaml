@@ -1,0 +1,15 @@
+# rule: 7
+# expect: unknown type 'pulse'
+# hint: simulation.md
+# at: pulse
+title: a bad scenario
+transmission: ../../good/minimal.yaml
+duration: 0.02
+step: 1.0e-4
+sample_rate: 1000
+initial_engaged: [B_ring]
+initial_speeds: {sun1: 10.0}
+torques:
+  - {type: pulse, body: sun1, value: 2.0}  # <- error
+loads:
+  - {type: viscous, body: carrier1, coefficient: 0.05}
