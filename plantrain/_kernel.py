@@ -11,8 +11,8 @@ locate the event by bisection.
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
 
+from ._jit import njit
 from .linalg import expm_minus_identity
 
 

@@ -10,7 +10,8 @@ from fractions import Fraction
 
 import numpy as np
 import scipy.linalg
-from numba import njit
+
+from ._jit import njit
 
 
 def null_space(A: np.ndarray, n: int, rtol: float = 1e-10) -> np.ndarray:
