@@ -13,8 +13,7 @@ from typing import Literal
 
 import networkx as nx
 
-from .errors import TopologyError
-from .schema import GROUND, GearPair, Mesh, PlanetarySet, Transmission
+from .schema import GROUND, GearPair, Mesh, PlanetarySet, Transmission, user_error
 
 PlanetModel = Literal["lumped", "individual"]
 
@@ -121,10 +120,16 @@ def build_graph(t: Transmission, planets: PlanetModel = "lumped") -> nx.MultiGra
         for role, body_id in ps.members.items():
             if role.startswith("planet"):
                 planet_count[body_id] = ps.planets
-    for b in t.bodies:
+    for i, b in enumerate(t.bodies):
         n = planet_count.get(b.id, 1)
         if b.kind == "planet" and b.id not in planet_count:
-            raise TopologyError(f"planet '{b.id}' is in no planetary set")
+            # schema.check refuses this first; a Transmission not built by it lands here
+            raise user_error(
+                t,
+                f"planet '{b.id}' is in no planetary set",
+                ("bodies", i, "kind"),
+                "name it as a planet in a set's `members`, or give it another `kind`",
+            )
         copies = _planet_copies(b.id, n, planets) if b.id in planet_count else [b.id]
         for name in copies:
             mult = n if planets == "lumped" else 1

@@ -1,0 +1,25 @@
+# rule: 5
+# warn: brake 'B_ring2' holds 'ring1' as 'B_ring' does
+title: two brakes on the ring
+input: sun1
+output: carrier1
+
+bodies:
+  - {id: sun1, kind: sun, inertia: 1.0e-4}
+  - {id: planet1, kind: planet, inertia: 2.0e-5}
+  - {id: carrier1, kind: carrier, inertia: 3.0e-3}
+  - {id: ring1, kind: ring, inertia: 1.2e-2}
+
+planetary_sets:
+  - id: set1
+    carrier: carrier1
+    members: {sun: sun1, planet: planet1, ring: ring1}
+    planets: 3
+    radii: {sun: 0.02, planet: 0.015, ring: 0.05}
+    meshes:
+      sun_planet: {stiffness: 2.56e8, damping: 820}
+      ring_planet: {stiffness: 3.87e8, damping: 820}
+
+brakes:
+  - {id: B_ring, body: ring1}
+  - {id: B_ring2, body: ring1}  # <- warning
