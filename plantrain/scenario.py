@@ -13,13 +13,25 @@ from pathlib import Path
 from typing import Annotated, Any, Literal
 
 import numpy as np
-from pydantic import BaseModel, ConfigDict, Field, PrivateAttr, ValidationError, model_validator
+from pydantic import (
+    BaseModel,
+    ConfigDict,
+    Field,
+    PrivateAttr,
+    StrictFloat,
+    StrictInt,
+    ValidationError,
+    model_validator,
+)
 
 from .api import load, resolve
 from .errors import ConfigError, Issue, shorten
 from .io import SourceMap, read_text, read_yaml
 from .limits import run_work
 from .schema import Id, NonNegative, Positive, Transmission, _close, _pydantic_issues
+
+# a number: YAML's `true` is not 1.0 and a quoted "2.5" is a text; an int is a fine float
+Real = Annotated[StrictFloat, Field(allow_inf_nan=False)]
 
 
 class _Model(BaseModel):
@@ -32,7 +44,7 @@ class _Model(BaseModel):
 class ConstantTorque(_Model):
     type: Literal["constant"]
     body: Id
-    value: float = Field(description="torque [N·m]")
+    value: Real = Field(description="torque [N·m]")
 
     def at(self, t: np.ndarray) -> np.ndarray:
         return np.full_like(t, self.value, dtype=float)
@@ -42,8 +54,8 @@ class StepTorque(_Model):
     type: Literal["step"]
     body: Id
     time: NonNegative = Field(description="time of the step [s]")
-    before: float = 0.0
-    after: float
+    before: Real = 0.0
+    after: Real
 
     def at(self, t: np.ndarray) -> np.ndarray:
         return np.where(t < self.time, self.before, self.after).astype(float)
@@ -54,8 +66,8 @@ class RampTorque(_Model):
     body: Id
     start: NonNegative = Field(description="ramp start [s]")
     end: NonNegative = Field(description="ramp end [s]")
-    initial: float = 0.0
-    final: float
+    initial: Real = 0.0
+    final: Real
 
     @model_validator(mode="after")
     def _ordered(self) -> RampTorque:
@@ -70,10 +82,10 @@ class RampTorque(_Model):
 class SineTorque(_Model):
     type: Literal["sine"]
     body: Id
-    amplitude: float = Field(description="[N·m]")
+    amplitude: Real = Field(description="[N·m]")
     frequency: Positive = Field(description="[Hz]")
-    phase: float = Field(0.0, description="[deg]")
-    offset: float = Field(0.0, description="[N·m]")
+    phase: Real = Field(0.0, description="[deg]")
+    offset: Real = Field(0.0, description="[N·m]")
 
     def at(self, t: np.ndarray) -> np.ndarray:
         arg = 2 * np.pi * self.frequency * t + np.radians(self.phase)
@@ -105,7 +117,7 @@ class ConstantLoad(_Model):
 
     type: Literal["constant"]
     body: Id
-    torque: float
+    torque: Real
 
 
 class ViscousLoad(_Model):
@@ -169,14 +181,14 @@ class Scenario(_Model):
     duration: Positive = Field(description="[s]")
     sample_rate: Positive = Field(1000.0, description="output samples per second [Hz]")
     step: Positive = Field(1.0e-4, description="integrator base step [s]")
-    event_resolution: Annotated[int, Field(ge=1, le=30)] = Field(
+    event_resolution: Annotated[StrictInt, Field(ge=1, le=30)] = Field(
         10, description="events are located to step / 2^event_resolution"
     )
-    contact_refinement: Annotated[int, Field(ge=0, le=30)] = Field(
+    contact_refinement: Annotated[StrictInt, Field(ge=0, le=30)] = Field(
         4, description="steps near a mesh separation are cut to step / 2^contact_refinement"
     )
     initial_engaged: list[Id] = Field(default_factory=list)
-    initial_speeds: dict[Id, float] = Field(
+    initial_speeds: dict[Id, Real] = Field(
         default_factory=dict,
         description="body -> speed [rad/s]; the input alone fills the others kinematically",
     )
