@@ -24,6 +24,7 @@ from .errors import ConfigError, ModelError, OutputError, PlantrainError, Topolo
 from .graph import build_graph, edges_of
 from .limits import too_many_coordinates, too_many_harmonics
 from .outputs import check_outputs, replacing
+from .schema import require_radii
 from .topology import merge
 
 EXIT_OK, EXIT_INTERNAL, EXIT_INPUT = 0, 1, 2
@@ -51,8 +52,11 @@ def _print_warnings(*sources) -> None:
             print("warning: " + w.format(), file=sys.stderr)
 
 
-def _model_graph(t, planets: str = "lumped"):
-    """The graph of ``t``; one coordinate per planet only where that model stays tractable."""
+def _model_graph(t, planets: str = "lumped", radii: bool = False):
+    """The graph of ``t``; one coordinate per planet only where that model stays tractable;
+    with ``radii``, for matrices, which need every mesh's radii."""
+    if radii:
+        require_radii(t)
     if planets == "individual":
         too_much = too_many_coordinates(t)
         if too_much is not None:
@@ -97,7 +101,7 @@ def cmd_validate(args: argparse.Namespace) -> int:
 def cmd_matrices(args: argparse.Namespace) -> int:
     t = load(args.source)
     _print_warnings(t)
-    g = _model_graph(t, args.planets)
+    g = _model_graph(t, args.planets, radii=True)
     system = reduce(assemble(g), merge(g, args.engage))
     if args.json:
         _emit_json(
@@ -270,7 +274,7 @@ def cmd_modal(args: argparse.Namespace) -> int:
 
     t = load(args.source)
     _print_warnings(t)
-    g = _model_graph(t, args.planets)
+    g = _model_graph(t, args.planets, radii=True)
     full = assemble(g)
     if args.all_gears:
         if args.engage:
@@ -343,6 +347,7 @@ def cmd_campbell(args: argparse.Namespace) -> int:
     t = load(args.source)
     _print_warnings(t)
     check_outputs([args.output], [t.source])
+    require_radii(t)
     too_much = too_many_harmonics(args.harmonics)
     if too_much is not None:
         raise _UsageError(f"{too_much.message}\n    hint: {too_much.hint}")

@@ -28,7 +28,15 @@ from .api import load, resolve
 from .errors import ConfigError, Issue, shorten
 from .io import SourceMap, read_text, read_yaml
 from .limits import run_work
-from .schema import Id, NonNegative, Positive, Transmission, _close, _pydantic_issues
+from .schema import (
+    Id,
+    NonNegative,
+    Positive,
+    Transmission,
+    _close,
+    _pydantic_issues,
+    require_radii,
+)
 
 # a number: YAML's `true` is not 1.0 and a quoted "2.5" is a text; an int is a fine float
 Real = Annotated[StrictFloat, Field(allow_inf_nan=False)]
@@ -250,6 +258,7 @@ def parse_scenario(data: Any, smap: SourceMap) -> tuple[Scenario, Transmission]:
             + exc.issues
         ) from None
 
+    require_radii(t)
     errors: list[Issue] = []
     bodies = t.body_ids
     elements = t.element_ids

@@ -1420,6 +1420,21 @@ def user_error(t: Transmission, message: str, path: Where, hint: str | None = No
     return ConfigError([_tidy(smap.issue(message, path, hint))])
 
 
+def require_radii(t: Transmission) -> None:
+    """Refuse, at its line, a set or pair with tooth counts but no module: the stiffness
+    and damping matrices need radii (the kinematics do not)."""
+    for group in ("planetary_sets", "gear_pairs"):
+        for i, part in enumerate(getattr(t, group)):
+            if part.teeth is not None and part.module is None:
+                raise user_error(
+                    t,
+                    f"'{part.id}' gives tooth counts but no `module`, so its meshes have no "
+                    "radii for the stiffness matrix",
+                    (group, i, "teeth"),
+                    "add `module:` [m] (e.g. 1.5e-3), or give `radii:` instead",
+                )
+
+
 def parse_transmission(data: Any, smap: SourceMap) -> Transmission:
     """Validate plain YAML data into a :class:`Transmission`, or raise :class:`ConfigError`."""
     if not isinstance(data, dict):
