@@ -94,7 +94,7 @@ def _radii(part: PlanetarySet | GearPair, role: str) -> tuple[float | None, int 
 
 def _mesh_props(given: Mesh | None, t: Transmission) -> Mesh:
     props = given if given is not None else t.mesh_defaults
-    assert props is not None  # schema.check guarantees it
+    assert props is not None  # checks.check guarantees it
     return props
 
 
@@ -123,7 +123,7 @@ def build_graph(t: Transmission, planets: PlanetModel = "lumped") -> nx.MultiGra
     for i, b in enumerate(t.bodies):
         n = planet_count.get(b.id, 1)
         if b.kind == "planet" and b.id not in planet_count:
-            # schema.check refuses this first; a Transmission not built by it lands here
+            # checks.check refuses this first; a Transmission not built by it lands here
             raise user_error(
                 t,
                 f"planet '{b.id}' is in no planetary set",

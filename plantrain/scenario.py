@@ -28,15 +28,8 @@ from .api import load, resolve
 from .errors import ConfigError, Issue, shorten
 from .io import SourceMap, read_text, read_yaml
 from .limits import run_work
-from .schema import (
-    Id,
-    NonNegative,
-    Positive,
-    Transmission,
-    _close,
-    _pydantic_issues,
-    require_radii,
-)
+from .messages import close_matches, pydantic_issues
+from .schema import Id, NonNegative, Positive, Transmission, require_radii
 
 # a number: YAML's `true` is not 1.0 and a quoted "2.5" is a text; an int is a fine float
 Real = Annotated[StrictFloat, Field(allow_inf_nan=False)]
@@ -242,7 +235,7 @@ def parse_scenario(data: Any, smap: SourceMap) -> tuple[Scenario, Transmission]:
     try:
         sc = Scenario.model_validate(data)
     except ValidationError as exc:
-        raise ConfigError(_pydantic_issues(exc, data, smap, Scenario)) from None
+        raise ConfigError(pydantic_issues(exc, data, smap, Scenario)) from None
     here = Path(smap.file).parent
     ref = sc.transmission
     target = here / ref if (here / ref).exists() else ref
@@ -265,7 +258,7 @@ def parse_scenario(data: Any, smap: SourceMap) -> tuple[Scenario, Transmission]:
 
     def ref_body(name: str, path) -> None:
         if name not in bodies:
-            close = _close(name, bodies)
+            close = close_matches(name, bodies)
             errors.append(
                 smap.issue(
                     f"unknown body '{name}'", path, f"did you mean {close}?" if close else None
@@ -274,7 +267,7 @@ def parse_scenario(data: Any, smap: SourceMap) -> tuple[Scenario, Transmission]:
 
     def ref_element(name: str, path) -> None:
         if name not in elements:
-            close = _close(name, elements)
+            close = close_matches(name, elements)
             hint = f"did you mean {close}?" if close else f"elements: {', '.join(elements)}"
             errors.append(smap.issue(f"unknown clutch or brake '{name}'", path, hint))
 
@@ -293,7 +286,7 @@ def parse_scenario(data: Any, smap: SourceMap) -> tuple[Scenario, Transmission]:
     mesh_ids = _mesh_ids(t)
     for name in sc.backlash:
         if name != "default" and name not in mesh_ids:
-            close = _close(name, mesh_ids)
+            close = close_matches(name, mesh_ids)
             errors.append(
                 smap.issue(
                     f"unknown mesh '{name}'",
