@@ -64,10 +64,14 @@ def element_ids(g: nx.MultiGraph) -> list[str]:
     return [e.id for e in edges_of(g, "clutch")] + [e.id for e in edges_of(g, "brake")]
 
 
-def _check_engaged(g: nx.MultiGraph, engaged: Iterable[str]) -> tuple[str, ...]:
+def _check_engaged(
+    g: nx.MultiGraph, engaged: Iterable[str], known: Iterable[str] | None = None
+) -> tuple[str, ...]:
+    """The engaged ids sorted, each checked against ``known`` (default: the graph's elements,
+    which costs a pass over the graph: callers checking many states pass them once)."""
     import difflib
 
-    known = element_ids(g)
+    known = element_ids(g) if known is None else list(known)
     out = []
     for e in engaged:
         if e not in known:
@@ -132,11 +136,11 @@ def states(
     g: nx.MultiGraph, only: Iterable[Iterable[str]] | None = None
 ) -> Iterator[tuple[str, ...]]:
     """Every subset of the shift elements (2^n, by size then file order), or the given ones."""
+    ids = element_ids(g)
     if only is not None:
         for s in only:
-            yield _check_engaged(g, s)
+            yield _check_engaged(g, s, ids)
         return
-    ids = element_ids(g)
     if len(ids) > 20:
         raise TopologyError(f"{len(ids)} shift elements give 2^{len(ids)} states; pass a list")
     for size in range(len(ids) + 1):
