@@ -87,7 +87,9 @@ def _ratio_text(ratio: float, exact: Fraction | None) -> str:
 
 
 def gear_table_text(gt: GearTable, dof: dict[tuple[str, ...], int]) -> str:
-    lines = [f"{'gear':<5} {'engaged':<24} {'ratio':>9} {'exact':>12} {'step':>6}  dof"]
+    # exact ratios of long trains run to many digits: the column is as wide as its longest
+    w = max([12] + [len(str(g.ratio_exact)) for g in (*gt.forward, *gt.reverse) if g.ratio_exact])
+    lines = [f"{'gear':<5} {'engaged':<24} {'ratio':>9} {'exact':>{w}} {'step':>6}  dof"]
     for gear in (*gt.forward, *gt.reverse):
         for k, state in enumerate(gear.states):
             first = k == 0
@@ -97,7 +99,7 @@ def gear_table_text(gt: GearTable, dof: dict[tuple[str, ...], int]) -> str:
             exact_text = str(exact) if first and exact is not None else ""
             step = f"{gear.step:6.3f}" if gear.step is not None and first else ""
             lines.append(
-                f"{name:<5} {_elements(state):<24} {ratio} {exact_text:>12} {step:>6}  {dof[state]}"
+                f"{name:<5} {_elements(state):<24} {ratio} {exact_text:>{w}} {step:>6}  {dof[state]}"
             )
     if gt.spread is not None:
         lines.append(f"spread (gear 1 / gear {len(gt.forward)}): {gt.spread:.3f}")
