@@ -29,9 +29,6 @@ from .topology import merge
 
 EXIT_OK, EXIT_INTERNAL, EXIT_INPUT = 0, 1, 2
 
-#: shift elements beyond which `modes` asks for --state instead of enumerating 2**n states
-MAX_ENUMERATED_ELEMENTS = 16
-
 
 class _UsageError(Exception):
     """A bad command-line argument (argparse's own errors exit 2 as well)."""
@@ -167,7 +164,7 @@ def _parse_state(text: str) -> list[str]:
 
 def cmd_modes(args: argparse.Namespace) -> int:
     from . import report
-    from .kinematics import analyse_all, gear_table
+    from .kinematics import MAX_ENUMERATED_ELEMENTS, analyse_all, gear_table
 
     t = load(args.source)
     _print_warnings(t)
@@ -246,10 +243,16 @@ def _modes_dict(m) -> dict:
         },
         "strain_energy_shares": {k: clean(v) for k, v in m.strain_shares.items()},
         "kinetic_energy_shares": {k: clean(v) for k, v in m.kinetic_shares.items()},
+        "warnings": list(m.warnings),
     }
 
 
 def _modes_text(m, top: int = 3) -> str:
+    def _cell(x: float, width: int, digits: int) -> str:
+        # fixed point while it fits the column, else 4 significant digits (extreme inertias)
+        fixed = f"{x:{width}.{digits}f}"
+        return fixed if len(fixed) <= width else f"{x:{width}.4g}"
+
     lines = [
         f"engaged: {', '.join(m.engaged) or 'none'}; {len(m.coordinates)} coordinates, "
         f"{m.rigid_body_modes} rigid-body mode(s)",
@@ -262,18 +265,21 @@ def _modes_text(m, top: int = 3) -> str:
         se_t = " ".join(f"{n} {100 * v[k]:.0f}%" for n, v in se if v[k] >= 0.05)
         ke_t = " ".join(f"{n} {100 * v[k]:.0f}%" for n, v in ke if v[k] >= 0.05)
         zeta = m.damping_ratios[k]
+        zeta_t = _cell(zeta, 8, 4) if np.isfinite(zeta) else f"{'-':>8}"  # not given: warnings
         lines.append(
-            f"{k + 1:>4} {m.frequencies_hz[k]:11.2f} {m.omega[k]:12.1f} {zeta:8.4f}  {se_t} ; {ke_t}"
+            f"{k + 1:>4} {_cell(m.frequencies_hz[k], 11, 2)} {_cell(m.omega[k], 12, 1)} "
+            f"{zeta_t}  {se_t} ; {ke_t}"
         )
     return "\n".join(lines)
 
 
 def cmd_modal(args: argparse.Namespace) -> int:
-    from .kinematics import analyse_all
+    from .kinematics import analyse_all, analyse_state, rigid_model
     from .modal import mac, modes
 
     t = load(args.source)
     _print_warnings(t)
+    check_outputs([args.plot], [t.source])
     g = _model_graph(t, args.planets, radii=True)
     full = assemble(g)
     if args.all_gears:
@@ -287,13 +293,26 @@ def cmd_modal(args: argparse.Namespace) -> int:
             raise _UsageError(f"{t.source} has no gear (no determinate drive state)")
     else:
         states = [(None, tuple(args.engage))]
+        r = analyse_state(rigid_model(build_graph(t)), args.engage)
+        if not r.is_drive:
+            print(
+                f"warning: {', '.join(r.engaged) or 'no element engaged'}: a {r.kind} state "
+                f"({r.dof} degrees of freedom), not a gear"
+                + (f"; its modes include {r.dof} rigid-body motion(s)" if r.dof else "")
+                + f"\n    hint: `plantrain modes {args.source}` "
+                "lists the gears; `--all-gears` analyses each",
+                file=sys.stderr,
+            )
     results = []
     for name, state in states:
         results.append((name, modes(full, reduce(full, merge(g, state)))))
+        for w in results[-1][1].warnings:  # the modes are still given: not an error
+            print(f"warning: {f'gear {name}: ' if name is not None else ''}{w}", file=sys.stderr)
     if args.plot:
         from .plot import plot_mode_shapes
 
-        plot_mode_shapes(t, results[0][1], args.plot)
+        with replacing(args.plot) as tmp:
+            plot_mode_shapes(t, results[0][1], tmp)
     if args.json:
         out = []
         prev = None
@@ -369,6 +388,8 @@ def cmd_campbell(args: argparse.Namespace) -> int:
         if not r.is_drive:
             raise _UsageError(f"{', '.join(r.engaged) or 'no element'} is {r.kind}, not a gear")
         m = modes(full, reduce(full, merge(g, state)), damped=False)
+        for w in m.warnings:
+            print(f"warning: gear {name}: {w}", file=sys.stderr)
         orders = mesh_orders(meshes, r, args.module)
         freqs = [float(f) for f in m.frequencies_hz]
         found = crossings(orders, freqs, lo_hi, args.harmonics)

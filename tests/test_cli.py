@@ -116,3 +116,14 @@ def test_simulate_bad_scenario_exits_2_with_the_line(tmp_path):
     assert f"short.yaml:{line}:" in out.stderr and "C_ru1" in out.stderr
     assert "Traceback" not in out.stderr
     assert run("validate", str(scenario)).returncode == 2
+
+
+def test_modal_of_a_state_that_is_not_a_gear_warns_and_still_reports(capsys):
+    from plantrain.cli import main
+
+    assert main(["modal", "ev-mst", "--engage", "C_ru1", "--json"]) == 0
+    out, err = capsys.readouterr()
+    assert "C_ru1: a neutral state (2 degrees of freedom), not a gear" in err
+    assert json.loads(out)["rigid_body_modes"] == 2
+    assert main(["modal", "ev-mst", "--engage", "C_ru1", "--engage", "C_ro1"]) == 0
+    assert "not a gear" not in capsys.readouterr().err

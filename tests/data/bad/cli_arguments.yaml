@@ -26,3 +26,5 @@
 - {id: validate-a-folder, rule: 7, args: [validate, "{tmp}"], expect: "is a folder"}
 - {id: missing-file, rule: 7, args: [modes, "{tmp}/nothing.yaml"], expect: "cannot read the file"}
 - {id: unknown-preset, rule: 7, args: [modes, ev-msd], expect: "neither a YAML file nor a preset", hint: "ev-mst"}
+- {id: mode-shapes-over-transmission, rule: 1, args: [modal, "{base}", --engage, B_ring, --plot, "{tmp}/sub/../minimal.yaml"], expect: "give a picture file"}
+- {id: mode-shapes-into-missing-folder, rule: 7, args: [modal, "{base}", --engage, B_ring, --plot, "{tmp}/none/m.png"], expect: "cannot write"}
