@@ -6,6 +6,11 @@ loop also watches for the events that end a linear stretch: a mesh entering or l
 backlash band, a slipping friction element whose slip changes sign, a locked one whose
 torque exceeds its capacity. It stops before the step that crosses one, so the caller can
 locate the event by bisection.
+
+The energy terms of a step are integrated as exactly as the state: the damping by a
+quadratic form, the work of forcing linear over the step from the mean angle over it, both
+from exponentials of the same system (``energy_levels``). A step whose state is not finite
+ends the call (status 3).
 """
 
 from __future__ import annotations
@@ -29,8 +34,8 @@ def region(delta: np.ndarray, band: np.ndarray, out: np.ndarray) -> None:
 
 
 @njit(cache=True, fastmath=True)
-def _step(x, steps, k, lev, u0, u1, d, z, out):
-    """One step of level ``lev`` with system ``k`` of the bank: out = [Φ Γa Γb Γ1]·[x u0 u1 d]
+def _step(x, steps, k, lev, u0, u1, z, out):
+    """One step of level ``lev`` with system ``k`` of the bank: out = [Φ Γa Γb]·[x u0 u1]
     (one contiguous row product each)."""
     m = x.size
     nu = u0.size
@@ -39,7 +44,6 @@ def _step(x, steps, k, lev, u0, u1, d, z, out):
     for i in range(nu):
         z[m + i] = u0[i]
         z[m + nu + i] = u1[i]
-    z[m + 2 * nu] = d
     for i in range(m):
         s = 0.0
         for j in range(z.size):
@@ -48,7 +52,16 @@ def _step(x, steps, k, lev, u0, u1, d, z, out):
 
 
 @njit(cache=True)
-def _event(xn, n, rb, rb0, band, pattern, sr, ssign, lm, lu1, lcap1, l_drag, d, now, delta):
+def _nonfinite(x):
+    """Index of the first entry of x that is not finite, −1 if there is none."""
+    for i in range(x.size):
+        if not abs(x[i]) <= 1.7976931348623157e308:  # false for inf and nan
+            return i
+    return -1
+
+
+@njit(cache=True)
+def _event(xn, n, rb, rb0, band, pattern, sr, ssign, lm, lu1, lcap1, l_drag, dv, now, delta):
     """True when state xn is past an event of the stretch that started in ``pattern``."""
     nb = rb.shape[0]
     for j in range(nb):
@@ -67,7 +80,9 @@ def _event(xn, n, rb, rb0, band, pattern, sr, ssign, lm, lu1, lcap1, l_drag, d, 
         if ssign[j] * rel < 0.0:
             return True
     for j in range(lm.shape[0]):
-        lam = lu1[j] + l_drag[j] * d
+        lam = lu1[j]
+        for k in range(dv.size):
+            lam += l_drag[j, k] * dv[k]
         for i in range(2 * n):
             lam += lm[j, i] * xn[i]
         if abs(lam) > lcap1[j]:
@@ -76,11 +91,19 @@ def _event(xn, n, rb, rb0, band, pattern, sr, ssign, lm, lu1, lcap1, l_drag, d, 
 
 
 @njit(cache=True)
-def _drag(x, n, drag_i, drag_c):
-    if drag_i < 0:
-        return 0.0
-    w = x[n + drag_i]
-    return -drag_c * w * abs(w)
+def _drags(x, n, drag_idx, drag_cc, dv):
+    """The aerodynamic drag torques −c·ω·|ω| on the coordinates that have drag, at state x
+    (held over the step that starts there)."""
+    for k in range(drag_idx.size):
+        w = x[n + drag_idx[k]]
+        dv[k] = -drag_cc[k] * w * abs(w)
+
+
+@njit(cache=True)
+def _add_drags(drag_idx, dv, u0, u1):
+    for k in range(drag_idx.size):
+        u0[drag_idx[k]] += dv[k]
+        u1[drag_idx[k]] += dv[k]
 
 
 @njit(cache=True)
@@ -182,54 +205,60 @@ def _separation_level(x, n, rb, rb0, band, pattern, ddot, h, lev, top):
 
 
 @njit(cache=True)
-def _rhs(x, frac, u0, u1, d, n, kr, cr, c0, minv, rb, rb0, kb, cb, band, pattern, drag_i, out):
-    """ẋ of the reduced system in contact pattern ``pattern``, forcing at fraction ``frac``
-    of the step (linear between u0 and u1, drag d held): the same model the step matrices
-    integrate, written out for the split of an event step."""
+def _rhs(y, frac, u0, u1, n, kr, cr, c0, minv, rb, rb0, kb, cb, band, pattern, q0, out):
+    """ẏ of the reduced system in contact pattern ``pattern``, forcing at fraction ``frac``
+    of the step (linear between u0 and u1, drag included and held): the same model the step
+    matrices integrate, written out for the split of an event step. y = (q, q̇, ∫(q − q0)dt,
+    ∫ damping power dt): the last n + 1 entries integrate the energy terms along."""
+    power = 0.0
     for i in range(n):
         f = u0[i] + frac * (u1[i] - u0[i]) + c0[i]
+        d = 0.0
         for j in range(n):
-            f -= kr[i, j] * x[j] + cr[i, j] * x[n + j]
+            f -= kr[i, j] * y[j] + cr[i, j] * y[n + j]
+            d += cr[i, j] * y[n + j]
         out[n + i] = f
-        out[i] = x[n + i]
-    if drag_i >= 0:
-        out[n + drag_i] += d
+        out[i] = y[n + i]
+        out[2 * n + i] = y[i] - q0[i]
+        power += d * y[n + i]
     for j in range(rb.shape[0]):
         if pattern[j] == 0:
             continue
         dl = rb0[j]
         vl = 0.0
         for i in range(n):
-            dl += rb[j, i] * x[i]
-            vl += rb[j, i] * x[n + i]
+            dl += rb[j, i] * y[i]
+            vl += rb[j, i] * y[n + i]
         force = kb[j] * (dl - pattern[j] * band[j]) + cb[j] * vl
+        power += cb[j] * vl * vl
         for i in range(n):
             out[n + i] -= rb[j, i] * force
     for i in range(n):
         out[n + i] *= minv[i]
+    out[3 * n] = power
 
 
 @njit(cache=True)
-def _rk4(x, a, b, tau, u0, u1, d, n, kr, cr, c0, minv, rb, rb0, kb, cb, band, pattern,
-         drag_i, work):  # fmt: skip
-    """x advanced in place over fractions [a, b] of a step of length tau, by classical RK4:
+def _rk4(y, a, b, tau, u0, u1, n, kr, cr, c0, minv, rb, rb0, kb, cb, band, pattern, q0,
+         work):  # fmt: skip
+    """y advanced in place over fractions [a, b] of a step of length tau, by classical RK4:
     the event steps are so short (ω·τ ≲ 10⁻²) that one RK4 step is exact to rounding."""
-    k1, k2, k3, k4, y = work[0], work[1], work[2], work[3], work[4]
-    m = x.size
+    k1, k2, k3, k4, z = work[0], work[1], work[2], work[3], work[4]
+    m = y.size
     dt = (b - a) * tau
-    _rhs(x, a, u0, u1, d, n, kr, cr, c0, minv, rb, rb0, kb, cb, band, pattern, drag_i, k1)
+    _rhs(y, a, u0, u1, n, kr, cr, c0, minv, rb, rb0, kb, cb, band, pattern, q0, k1)
     for i in range(m):
-        y[i] = x[i] + 0.5 * dt * k1[i]
+        z[i] = y[i] + 0.5 * dt * k1[i]
     c = 0.5 * (a + b)
-    _rhs(y, c, u0, u1, d, n, kr, cr, c0, minv, rb, rb0, kb, cb, band, pattern, drag_i, k2)
+    _rhs(z, c, u0, u1, n, kr, cr, c0, minv, rb, rb0, kb, cb, band, pattern, q0, k2)
     for i in range(m):
-        y[i] = x[i] + 0.5 * dt * k2[i]
-    _rhs(y, c, u0, u1, d, n, kr, cr, c0, minv, rb, rb0, kb, cb, band, pattern, drag_i, k3)
+        z[i] = y[i] + 0.5 * dt * k2[i]
+    _rhs(z, c, u0, u1, n, kr, cr, c0, minv, rb, rb0, kb, cb, band, pattern, q0, k3)
     for i in range(m):
-        y[i] = x[i] + dt * k3[i]
-    _rhs(y, b, u0, u1, d, n, kr, cr, c0, minv, rb, rb0, kb, cb, band, pattern, drag_i, k4)
+        z[i] = y[i] + dt * k3[i]
+    _rhs(z, b, u0, u1, n, kr, cr, c0, minv, rb, rb0, kb, cb, band, pattern, q0, k4)
     for i in range(m):
-        x[i] += dt * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]) / 6.0
+        y[i] += dt * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]) / 6.0
 
 
 @njit(cache=True)
@@ -266,12 +295,12 @@ def _crossings(x, xn, n, rb, rb0, band, old, new, tau, r):
 @njit(cache=True)
 def run(
     x, P, P_end, n, s,
-    codes, steps, uconst, lms, lconst,
+    codes, steps, uconst, lms, lconst, forms, kcs,
     U, lu, lcap, usrc, scap,
     rb, rb0, band, pattern,
-    sr, ssign, smask, l_drag, drag_i, drag_c, h,
+    sr, ssign, smask, drag_idx, drag_cc, l_drag, h,
     rec_every, rec_offset, rec_x, rec_p, acc, contact_levels,
-    kr, cr, c0, minv, kb, cb, rate, ddot, counts, check_start,
+    kr, cr, c0, minv, kb, cb, rate, ddot, counts, check_start, fault,
 ):  # fmt: skip
     """Advance from position P to P_end, in units of h/2^L from the first sample.
 
@@ -279,20 +308,27 @@ def run(
     pattern (``codes``); level l is a step of h/2^l. Each step is the largest one that does
     not pass the next output time (so every output sample is an exact state); a step that
     crosses an event is retried at half the length, which bisects it down to h/2^L, and
-    after an event the steps are whole again at once (the run keeps no grid of h). A change of contact pattern whose system is in the bank is taken here;
-    anything else is returned to the caller with x just past it.
+    after an event the steps are whole again at once (the run keeps no grid of h). A change
+    of contact pattern whose system is in the bank is taken here; anything else is returned
+    to the caller with x just past it.
 
     Returns (status, position, bank index, records): status 0 at P_end, 1 for a slip or lock
-    event, 2 for a contact pattern not in the bank (``pattern`` then holds it). States are
-    recorded where (rec_offset + P) is a multiple of rec_every; ``counts`` accumulates the
-    steps tried and the contact changes. ``ddot`` carries the mesh deflection accelerations
-    of the last step from call to call; ``rate`` is the fastest mode (every mesh in contact),
-    to size the RK4 pieces of an event step. With ``check_start`` the state at P is first
-    checked for a slip or lock (the call after a new contact pattern was banked). Near a possible separation
-    of a mesh in contact (faster than a step of h may show) the step is halved, down to
-    h/2^contact_levels. ``acc`` accumulates
-    [source work, damping, clutch slip, drag, body friction] by the trapezoid rule; ``smask``
-    is 1 for a slipping clutch or brake, 0 for a body's friction.
+    event, 2 for a contact pattern not in the bank (``pattern`` then holds it), 3 for a step
+    whose state or energy terms are not finite (x is left at the last finite state, the
+    position is the end of that step, ``fault[0]`` the index in x of the first entry that is
+    not finite; −1 for an energy term, x then being the step's finite end). States are recorded where (rec_offset + P) is a
+    multiple of rec_every; ``counts`` accumulates the steps tried and the contact changes.
+    ``ddot`` carries the mesh deflection accelerations of the last step from call to call;
+    ``rate`` is the fastest mode (every mesh in contact), to size the RK4 pieces of an event
+    step. With ``check_start`` the state at P is first checked for a slip or lock (the call
+    after a new contact pattern was banked). Near a possible separation of a mesh in contact
+    (faster than a step of h may show) the step is halved, down to h/2^contact_levels.
+
+    ``acc`` accumulates [source work, damping, clutch slip, drag, body friction], each
+    integrated over the step as the step integrates the state (``_book``); ``smask`` is 1
+    for a slipping clutch or brake, 0 for a body's friction. The drag torques of the
+    coordinates ``drag_idx`` (coefficients ``drag_cc``) are held over each step; ``l_drag``
+    weighs them into the torques of the locked elements.
     """
     nb = rb.shape[0]
     nl = lconst.shape[1]
@@ -308,25 +344,29 @@ def run(
     u1 = np.empty(nu)
     l1 = np.empty(nl)
     c1 = np.empty(nl)
-    us = np.empty(nu)
-    sc = np.empty(scap.shape[1])
+    us0 = np.empty(nu)  # source torques at the two ends of a step
+    us1 = np.empty(nu)
+    sc0 = np.empty(scap.shape[1])  # slip capacities at the two ends of a step
+    sc1 = np.empty(scap.shape[1])
+    dv = np.empty(drag_idx.size)
+    wk = np.empty(3 * n)  # (q̇, q̈, Δu) at a step's start: its energy terms follow
+    dq = np.empty(n)  # the mean over an event step of q − q(start)
 
     p = P / unit
-    _interp(usrc, p, us)
-    _interp(scap, p, sc)
-    pw = np.zeros(5)
-    qw = np.zeros(5)
-    _power(x, n, cr, rb, cb, pattern, us, sr, sc, smask, drag_i, drag_c, pw)
+    _interp(usrc, p, us0)
+    _interp(scap, p, sc0)
     if check_start:
-        _locks(lu, lcap, lconst[s], P / unit, l1, c1)
-        if _event(x, n, rb, rb0, band, pattern, sr, ssign, lms[s], l1, c1, l_drag,
-                  _drag(x, n, drag_i, drag_c), now, delta):  # fmt: skip
+        _drags(x, n, drag_idx, drag_cc, dv)
+        _locks(lu, lcap, lconst[s], p, l1, c1)
+        if _event(x, n, rb, rb0, band, pattern, sr, ssign, lms[s], l1, c1, l_drag, dv, now,
+                  delta):  # fmt: skip
             return 1, P, s, 0
-    uc, lm, lc = uconst[s], lms[s], lconst[s]  # this pattern's rows, sliced once
+    uc, lm, lc, kc = uconst[s], lms[s], lconst[s], kcs[s]  # this pattern's rows, sliced once
     floor = 0
     hunting = False
     hunt_end = 0
-    work = np.empty((5, 2 * n))  # RK4 stages for the split of event steps
+    y = np.empty(3 * n + 1)  # an event step's state with its energy integrals
+    work = np.empty((5, 3 * n + 1))  # RK4 stages for the split of event steps
     cross = np.empty(nb)  # where in an event step each mesh changes region
     cur = np.empty(nb, dtype=np.int64)  # the contact pattern along it
     next_rec = P + rec_every - (rec_offset + P) % rec_every  # the next output time
@@ -341,11 +381,16 @@ def run(
         span = span_units / unit
         p = P / unit
         counts[0] += 1
-        d = _drag(x, n, drag_i, drag_c)
+        _drags(x, n, drag_idx, drag_cc, dv)
         _forcing(U, uc, p, span, u0, u1)
-        _step(x, steps, s, lev, u0, u1, d, z, xn)
+        _add_drags(drag_idx, dv, u0, u1)
+        _step(x, steps, s, lev, u0, u1, z, xn)
+        bad = _nonfinite(xn)
+        if bad >= 0:
+            fault[0] = bad
+            return 3, P + span_units, s, nrec
         _locks(lu, lcap, lc, p + span, l1, c1)
-        crossed = _event(xn, n, rb, rb0, band, pattern, sr, ssign, lm, l1, c1, l_drag, d,
+        crossed = _event(xn, n, rb, rb0, band, pattern, sr, ssign, lm, l1, c1, l_drag, dv,
                          now, delta)  # fmt: skip
         if not crossed and lev < levels:
             crossed = _brief_contact(x, xn, n, rb, rb0, band, pattern, span * h)
@@ -354,6 +399,8 @@ def run(
             hunting = True
             hunt_end = P + span_units  # the event lies in [P, hunt_end]
             continue
+        _interp(usrc, p + span, us1)
+        _interp(scap, p + span, sc1)
         # the finest step holds a contact change: redo it exactly, the old pattern up to
         # the crossing and the new one after it (several meshes in turn), so the event
         # time is not rounded to the step (the mesh damping force jumps there)
@@ -362,42 +409,52 @@ def run(
             counts[1] += 1
             _interp(U, p, u0)
             _interp(U, p + span, u1)
+            _add_drags(drag_idx, dv, u0, u1)
             for i in range(2 * n):
-                xn[i] = x[i]
+                y[i] = x[i]
+            for i in range(2 * n, 3 * n + 1):
+                y[i] = 0.0
             for j in range(nb):
                 cur[j] = pattern[j]
             a = 0.0
             while True:  # each changed mesh switches at its own crossing, in order
                 j = np.argmin(cross)
                 b = min(cross[j], 1.0)
-                # RK4 pieces with ω·τ ≤ 0.02: local error (ω·τ)⁵/120 ≈ 3e-11 relative
+                # RK4 pieces with ω·τ ≤ 0.02: local error (ω·τ)⁵/120 ≈ 3e-11 relative; the
+                # damping integrated along with the mesh damping of each piece's pattern
                 pieces = max(1, int(np.ceil(rate * (b - a) * span * h / 0.02)))
                 for k in range(pieces):
                     a_k = a + (b - a) * k / pieces
                     b_k = a + (b - a) * (k + 1) / pieces
-                    _rk4(xn, a_k, b_k, span * h, u0, u1, d, n, kr, cr, c0, minv, rb, rb0, kb,
-                         cb, band, cur, drag_i, work)  # fmt: skip
-                # the energy terms over the piece, with the damping of its own pattern
-                _interp(usrc, p + b * span, us)
-                _interp(scap, p + b * span, sc)
-                _power(xn, n, cr, rb, cb, cur, us, sr, sc, smask, drag_i, drag_c, qw)
-                for i in range(5):
-                    acc[i] += 0.5 * h * span * (b - a) * (pw[i] + qw[i])
+                    _rk4(y, a_k, b_k, span * h, u0, u1, n, kr, cr, c0, minv, rb, rb0, kb, cb,
+                         band, cur, x, work)  # fmt: skip
                 if cross[j] > 1.0:
                     break
                 cur[j] = now[j]
                 cross[j] = 2.0
                 a = b
-                _power(xn, n, cr, rb, cb, cur, us, sr, sc, smask, drag_i, drag_c, pw)
-            for i in range(5):
-                pw[i] = qw[i]
+            for i in range(2 * n):
+                xn[i] = y[i]
+            bad = _nonfinite(xn)
+            if bad >= 0:
+                fault[0] = bad
+                return 3, P + span_units, s, nrec
+            for i in range(n):
+                dq[i] = y[2 * n + i] / (span * h)
+            acc[1] += y[3 * n]
+            _work(x, xn, dq, n, us0, us1, sc0, sc1, sr, ssign, smask, drag_idx, dv, acc)
         else:
-            _interp(usrc, p + span, us)
-            _interp(scap, p + span, sc)
-            _power(xn, n, cr, rb, cb, pattern, us, sr, sc, smask, drag_i, drag_c, qw)
-            for i in range(5):
-                acc[i] += 0.5 * h * span * (pw[i] + qw[i])
-                pw[i] = qw[i]
+            _book(x, xn, u0, u1, n, forms, s, lev, kc, minv, us0, us1, sc0, sc1, sr, ssign,
+                  smask, drag_idx, dv, wk, acc)  # fmt: skip
+        if not abs(acc[0] + acc[1] + acc[2] + acc[3] + acc[4]) <= 1.7976931348623157e308:
+            fault[0] = -1
+            for i in range(2 * n):  # finite, and it shows what overflowed
+                x[i] = xn[i]
+            return 3, P + span_units, s, nrec
+        for i in range(nu):
+            us0[i] = us1[i]
+        for i in range(sc0.size):
+            sc0[i] = sc1[i]
         for j in range(nb):
             va = 0.0
             vb = 0.0
@@ -434,9 +491,10 @@ def run(
         if found < 0:
             return 2, P, s, nrec
         s = found
-        uc, lm, lc = uconst[s], lms[s], lconst[s]  # this pattern's rows, sliced once
+        uc, lm, lc, kc = uconst[s], lms[s], lconst[s], kcs[s]  # this pattern's rows, once
         _locks(lu, lcap, lc, P / unit, l1, c1)
-        if _event(x, n, rb, rb0, band, pattern, sr, ssign, lm, l1, c1, l_drag, d, now, delta):
+        _drags(x, n, drag_idx, drag_cc, dv)
+        if _event(x, n, rb, rb0, band, pattern, sr, ssign, lm, l1, c1, l_drag, dv, now, delta):
             return 1, P, s, nrec
     return 0, P, s, nrec
 
@@ -461,45 +519,114 @@ def _locks(lu, lcap, lconst, p, l1, c1):
         l1[i] += lconst[i]
 
 
-@njit(cache=True)
-def _power(x, n, cr, rb, cb, pattern, usrc, sr, scap, smask, drag_i, drag_c, out):
-    """Source power and the dissipation rates (damping, clutch slip, drag, body friction);
-    the damping of the meshes in contact in ``pattern`` included."""
-    for i in range(5):
-        out[i] = 0.0
+@njit(cache=True, fastmath={"reassoc", "contract"})
+def _book(x, xn, u0, u1, n, forms, s, lev, kc, minv, us0, us1, sc0, sc1, sr, ssign, smask,
+          drag_idx, dv, wk, acc):  # fmt: skip
+    """The energy terms of a step x → xn of the linear system (forcing u0 → u1, drag held),
+    exact for it: the damping ∫q̇ᵀCq̇ dt as a quadratic form, and the mean of q − q(start)
+    over the step (which the work of forcing linear in time needs), as rows, both in
+    w = (q̇, q̈, u1 − u0) at the step's start (``energy_levels``). The form is symmetric, and
+    most of Δu is zero (forcing that does not change over the step): its rows and columns
+    are summed only where it is not."""
     for i in range(n):
-        v = x[n + i]
-        out[0] += usrc[i] * v
-        s = 0.0
-        for j in range(n):
-            s += cr[i, j] * x[n + j]
-        out[1] += v * s
-    for j in range(rb.shape[0]):
-        if pattern[j] != 0:
-            v = 0.0
-            for i in range(n):
-                v += rb[j, i] * x[n + i]
-            out[1] += cb[j] * v * v
+        wk[i] = x[n + i]
+        f = u0[i]
+        for j in range(2 * n):
+            f -= kc[i, j] * x[j]
+        wk[n + i] = minv[i] * f
+        wk[2 * n + i] = u1[i] - u0[i]
+    e = 0.0
+    for i in range(2 * n):  # the (q̇, q̈) block
+        r = 0.0
+        for j in range(2 * n):
+            r += forms[s, lev, i, j] * wk[j]
+        e += wk[i] * r
+    for i in range(2 * n, 3 * n):  # the rows of the Δu that are not zero, both halves
+        if wk[i] == 0.0:
+            continue
+        r = 0.0
+        for j in range(2 * n):
+            r += forms[s, lev, i, j] * wk[j]
+        rr = 0.0
+        for j in range(2 * n, 3 * n):
+            rr += forms[s, lev, i, j] * wk[j]
+        e += wk[i] * (2.0 * r + rr)
+    acc[1] += e
+    # the work of the torques that change over the step needs the mean of q − q(start):
+    # on a source's coordinate, on those of a slipping element whose capacity ramps
+    src = 0.0
+    for i in range(n):
+        src += us1[i] * (xn[i] - x[i])
+        if us1[i] != us0[i]:
+            src -= (us1[i] - us0[i]) * _mean_angle(forms, s, lev, n, i, wk)
+    acc[0] += src
     for j in range(sr.shape[0]):
-        rel = 0.0
+        turned = 0.0
         for i in range(n):
-            rel += sr[j, i] * x[n + i]
-        loss = scap[j] * abs(rel)
-        out[2] += smask[j] * loss
-        out[4] += (1.0 - smask[j]) * loss
-    if drag_i >= 0:
-        out[3] = drag_c * abs(x[n + drag_i]) ** 3
+            turned += sr[j, i] * (xn[i] - x[i])
+        loss = sc1[j] * turned
+        if sc1[j] != sc0[j]:
+            mean = 0.0
+            for i in range(n):
+                if sr[j, i] != 0.0:
+                    mean += sr[j, i] * _mean_angle(forms, s, lev, n, i, wk)
+            loss -= (sc1[j] - sc0[j]) * mean
+        loss *= ssign[j]
+        acc[2] += smask[j] * loss
+        acc[4] += (1.0 - smask[j]) * loss
+    for k in range(drag_idx.size):
+        acc[3] -= dv[k] * (xn[drag_idx[k]] - x[drag_idx[k]])
+
+
+@njit(cache=True, fastmath={"reassoc", "contract"})
+def _mean_angle(forms, s, lev, n, i, wk):
+    """The mean over the step of q_i − q_i(start), from the step's w."""
+    r = 0.0
+    for j in range(3 * n):
+        r += forms[s, lev, 3 * n + i, j] * wk[j]
+    return r
+
+
+@njit(cache=True, fastmath={"reassoc", "contract"})
+def _work(x, xn, dq, n, us0, us1, sc0, sc1, sr, ssign, smask, drag_idx, dv, acc):
+    """Source work, slip losses and drag loss of a step x → xn: for a torque f linear over
+    the step, ∫f·q̇ dt = f1·Δq − (f1 − f0)·mean(q − q0) (by parts; ``dq`` holds the mean
+    where f changes); the drag torques are held over the step."""
+    src = 0.0
+    for i in range(n):
+        src += us1[i] * (xn[i] - x[i]) - (us1[i] - us0[i]) * dq[i]
+    acc[0] += src
+    for j in range(sr.shape[0]):
+        turned = 0.0
+        mean = 0.0
+        for i in range(n):
+            turned += sr[j, i] * (xn[i] - x[i])
+            mean += sr[j, i] * dq[i]
+        loss = ssign[j] * (sc1[j] * turned - (sc1[j] - sc0[j]) * mean)
+        acc[2] += smask[j] * loss
+        acc[4] += (1.0 - smask[j]) * loss
+    for k in range(drag_idx.size):
+        acc[3] -= dv[k] * (xn[drag_idx[k]] - x[drag_idx[k]])
 
 
 @njit(cache=True)
-def step_levels(K, C, minv, tau, count, drag_i):
-    """Step matrices of every bisection level, out[k] = [Φ | Γa | Γb | Γ1] of a step
+def _balance(K, minv):
+    """ω_s = √max(K_ii/m_i) (at least 1): the scale of the balanced variables (ω_s·θ, θ̇)."""
+    w = 1.0
+    for i in range(minv.size):
+        w = max(w, K[i, i] * minv[i])
+    return np.sqrt(w)
+
+
+@njit(cache=True)
+def step_levels(K, C, minv, tau, count):
+    """Step matrices of every bisection level, out[k] = [Φ | Γa | Γb] of a step
     2^(count−k)·τ, for ẍ-form M_r·q̈ + C·q̇ + K·q = u with u linear over the step (Γa, Γb
-    weigh its values at the two ends; Γ1 the drag torque, held, on coordinate drag_i).
+    weigh its values at the two ends).
 
     One exponential at the finest step τ of the augmented matrix [[A, B, 0], [0, 0, I/τ],
     [0, 0, 0]]·τ, then doubling: two steps of τ are one of 2τ with Φ₂ = Φ²,
-    Γa₂ = ΦΓa + (ΦΓb + Γa)/2, Γb₂ = Γb + (ΦΓb + Γa)/2, Γ1₂ = ΦΓ1 + Γ1. The angles run to
+    Γa₂ = ΦΓa + (ΦΓb + Γa)/2, Γb₂ = Γb + (ΦΓb + Γa)/2. The angles run to
     hundreds of radians while the mesh deflections that matter are 10⁻⁷ rad, so the doubling
     must not round: it runs on E = Φ − I (E₂ = 2E + E²), Φ being I to within 10⁻⁵ at the
     finest steps, and in balanced variables (ω_s·θ, θ̇) with ω_s = √max(K_ii/m_i), where the
@@ -508,10 +635,7 @@ def step_levels(K, C, minv, tau, count, drag_i):
     """
     n = minv.size
     m = 2 * n
-    w = 1.0
-    for i in range(n):
-        w = max(w, K[i, i] * minv[i])
-    w = np.sqrt(w)
+    w = _balance(K, minv)
     Z = np.zeros((4 * n, 4 * n))
     for i in range(n):
         Z[i, n + i] = w * tau
@@ -525,28 +649,97 @@ def step_levels(K, C, minv, tau, count, drag_i):
     g1 = np.ascontiguousarray(E[:m, m : m + n])
     gb = np.ascontiguousarray(E[:m, m + n :])
     ga = g1 - gb
-    gd = np.zeros(m)
-    if drag_i >= 0:
-        gd[:] = g1[:, drag_i]
-    out = np.zeros((count + 1, m, 2 * m + 1))
+    out = np.zeros((count + 1, m, 2 * m))
     for k in range(count, -1, -1):
         out[k, :, :m] = e
         out[k, :, m : m + n] = ga
-        out[k, :, m + n : 2 * m] = gb
-        out[k, :, 2 * m] = gd
+        out[k, :, m + n :] = gb
         if k == 0:
             break
         mid = (e @ gb + gb + ga) / 2
         ga = e @ ga + ga + mid
         gb = gb + mid
-        gd = e @ gd + 2 * gd
         e = 2 * e + e @ e
     for k in range(count + 1):  # back from the balanced variables, and Φ = I + E
         for i in range(m):
-            for j in range(2 * m + 1):
+            for j in range(2 * m):
                 if i < n:
                     out[k, i, j] /= w
                 if j < n:
                     out[k, i, j] *= w
             out[k, i, i] += 1.0
+    return out
+
+
+@njit(cache=True)
+def energy_levels(K, C, minv, tau, count):
+    """The energy rows of every bisection level (as ``step_levels``): out[k] is (4n × 3n),
+    for a step of 2^(count−k)·τ starting from w = (q̇, q̈, Δu) (Δu = u1 − u0, the forcing
+    linear over the step): rows 0..3n−1 the form M with ∫q̇ᵀCq̇ dt = wᵀMw, rows 3n..4n−1
+    the mean of q − q(start) over the step.
+
+    Over a step the derivatives x̃ = (q̇, q̈) obey the same system as (q, q̇), forced by the
+    constant u̇ = Δu/τ: y = (x̃, u̇) follows ẏ = F·y, and the damping is ∫yᵀQy dt with Q = C
+    on the q̇ block. Angles and the constant forcing, which run to hundreds of radians and of
+    kN·m and would cancel in a form on (q, q̇, u), do not enter. At the finest step one
+    exponential of Van Loan's matrix [[−Fᵀ, Q], [0, F]]·τ gives M = e^{Fτ}ᵀ·(its upper right
+    block), one of F with two integrators of q̇ appended gives ∫(q − q0) dt; then doubling:
+    with P = e^{Fτ}, M₂ = M + PᵀMP, Δq₂ = Δq(I + P), ∫₂ = ∫ + τΔq + ∫·P. The balanced
+    variables of ``step_levels`` (ω_s·q̇, q̈) keep the blocks of one size.
+    """
+    n = minv.size
+    w = _balance(K, minv)
+    F = np.zeros((3 * n, 3 * n))  # y = (ω_s·q̇, q̈, u̇), times τ
+    for i in range(n):
+        F[i, n + i] = w * tau
+        F[n + i, 2 * n + i] = minv[i] * tau
+        for j in range(n):
+            F[n + i, j] = -minv[i] * K[i, j] * tau / w
+            F[n + i, n + j] = -minv[i] * C[i, j] * tau
+    Q = np.zeros((3 * n, 3 * n))
+    for i in range(n):
+        for j in range(n):
+            Q[i, j] = C[i, j] / (w * w) * tau
+    # the form is linear in Q: scaled to F's size, so that neither block rounds the other
+    qmax = np.max(np.abs(Q))
+    sigma = np.max(np.abs(F)) / qmax if qmax > 0 else 1.0
+    V = np.zeros((6 * n, 6 * n))
+    V[: 3 * n, : 3 * n] = -F.T
+    V[: 3 * n, 3 * n :] = sigma * Q
+    V[3 * n :, 3 * n :] = F
+    EV = expm_minus_identity(V)
+    EP = np.ascontiguousarray(EV[3 * n :, 3 * n :])  # P − I
+    X12 = np.ascontiguousarray(EV[: 3 * n, 3 * n :])
+    M = (X12 + EP.T @ X12) / sigma
+    M = 0.5 * (M + M.T)
+    G = np.zeros((5 * n, 5 * n))  # (ω_s·ρ, ω_s·η, y): η̇ = q̇, ρ̇ = η
+    G[2 * n :, 2 * n :] = F
+    for i in range(n):
+        G[i, n + i] = tau
+        G[n + i, 2 * n + i] = tau
+    EG = expm_minus_identity(G)
+    R = np.ascontiguousarray(EG[:n, 2 * n :])  # ω_s·∫(q − q0) dt
+    D = np.ascontiguousarray(EG[n : 2 * n, 2 * n :])  # ω_s·(q − q0) at the step's end
+    out = np.zeros((count + 1, 4 * n, 3 * n))
+    step = tau
+    for k in range(count, -1, -1):
+        # back to w = (q̇, q̈, Δu): ω_s on the q̇ columns, 1/step on the Δu columns
+        for j in range(3 * n):
+            c = w if j < n else (1.0 / step if j >= 2 * n else 1.0)
+            for i in range(3 * n):
+                r = w if i < n else (1.0 / step if i >= 2 * n else 1.0)
+                out[k, i, j] = M[i, j] * r * c
+            for i in range(n):
+                out[k, 3 * n + i, j] = R[i, j] * c / (w * step)
+        if k == 0:
+            break
+        P = EP.copy()
+        for i in range(3 * n):
+            P[i, i] += 1.0
+        R = R + step * D + R @ P
+        D = D + D @ P
+        M = M + P.T @ M @ P
+        M = 0.5 * (M + M.T)
+        EP = 2 * EP + EP @ EP
+        step *= 2.0
     return out

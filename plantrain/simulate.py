@@ -26,7 +26,7 @@ import numpy as np
 
 from . import _kernel
 from .assembly import assemble
-from .errors import SolverError
+from .errors import ModelError, SolverError
 from .graph import build_graph, coordinates_of, edges_of
 from .kinematics import analyse_state, rigid_model
 from .scenario import ConstantLoad, RampTorque, Scenario, StepTorque, VehicleLoad, ViscousLoad
@@ -34,6 +34,10 @@ from .schema import GROUND, Transmission
 from .topology import merge
 
 _MAX_CHUNK = 4000  # steps per compiled call: bounds memory and paces the progress bar
+_HINT = (
+    "the model is unstable or its numbers too large for double precision: check the "
+    "torques, speeds, stiffnesses and inertias and their units (N·m, rad/s, N/m, kg·m²)"
+)
 
 
 # --------------------------------------------------------------------------- model
@@ -96,9 +100,14 @@ class Model:
     const_load: np.ndarray  # full constant load torques
     ideal: set[str]
     joints: dict[str, Joint]
-    drag_body: str | None
-    drag_c: float
+    drag: np.ndarray  # aerodynamic drag coefficient of every body [N·m·s²/rad²], 0: none
     index: dict[str, int]
+
+    @property
+    def drag_body(self) -> str | None:
+        """The first body with aerodynamic drag, None if there is none."""
+        on = np.flatnonzero(self.drag > 0)
+        return self.names[on[0]] if on.size else None
 
     def source_torque(self, t: np.ndarray) -> np.ndarray:
         """External torques on every body at times t: (len(t), n_full)."""
@@ -129,7 +138,7 @@ def build_model(sc: Scenario, t: Transmission) -> Model:
     m = full.inertia.copy()
     const_load = np.zeros(len(names))
     coulomb = {}
-    drag_body, drag_c = None, 0.0
+    drag = np.zeros(len(names))
     for f in sc.friction:
         i = index[f.body]
         C_lin[i, i] += f.viscous
@@ -144,10 +153,7 @@ def build_model(sc: Scenario, t: Transmission) -> Model:
             m[i] += load.inertia
             if load.rolling > 0:
                 coulomb[load.body] = coulomb.get(load.body, 0.0) + load.rolling
-            if load.aero > 0:
-                if drag_body not in (None, load.body):
-                    raise SolverError("aerodynamic drag is supported on one body only")
-                drag_body, drag_c = load.body, drag_c + load.aero
+            drag[i] += load.aero
     joints: dict[str, Joint] = {}
     for body, static in coulomb.items():
         if static > 0:
@@ -166,8 +172,7 @@ def build_model(sc: Scenario, t: Transmission) -> Model:
         scenario=sc, transmission=t, graph=g, names=names, m=m, K_lin=K_lin, C_lin=C_lin,
         Rb=R[~lin], kb=full.mesh_stiffness[~lin], cb=full.mesh_damping[~lin], band=band[~lin],
         backlash_ids=[mm.id for mm, keep in zip(meshes, ~lin) if keep], sources=list(sc.torques),
-        const_load=const_load, ideal=ideal, joints=joints, drag_body=drag_body, drag_c=drag_c,
-        index=index,
+        const_load=const_load, ideal=ideal, joints=joints, drag=drag, index=index,
     )  # fmt: skip
 
 
@@ -199,9 +204,14 @@ class Mode:
         self.locked = sorted(locked)
         # λ_e = W[:, e]ᵀ·F_full: the torque each locked joint carries, accelerations eliminated
         self.W = _lock_weights(model, T, self.m_r, ideal, self.locked)
-        self.drag_i = -1
-        if model.drag_body is not None and model.drag_body in self.topo.index:
-            self.drag_i = self.topo.index[model.drag_body]
+        # aerodynamic drag per coordinate: the merged bodies turn as one, their coefficients
+        # add; l_drag weighs each coordinate's drag torque into the locked joints' torques
+        # (λ = Wᵀ·F_full with F_b = −c_b·ω|ω| on each body b of the coordinate)
+        cc = T.T @ model.drag
+        self.drag_idx = np.flatnonzero(cc > 0).astype(np.int64)
+        self.drag_cc = cc[self.drag_idx]
+        share = model.drag[:, None] * T[:, self.drag_idx] / np.maximum(self.drag_cc, 1e-300)
+        self.l_drag = np.ascontiguousarray(self.W.T @ share)
 
 
 def _lock_weights(model: Model, T: np.ndarray, m_r: np.ndarray, ideal, locked: list[str]):
@@ -238,7 +248,7 @@ class System:
         self.mode = mode
         self.topo, self.T, self.n, self.m_r = mode.topo, mode.T, mode.n, mode.m_r
         self.K_lin, self.C_lin, self.rb = mode.K_lin, mode.C_lin, mode.rb
-        self.locked, self.W, self.drag_i = mode.locked, mode.W, mode.drag_i
+        self.locked, self.W = mode.locked, mode.W
         pat = np.array(pattern, dtype=float)
         contact = pat != 0
         Rc = model.Rb[contact]
@@ -249,19 +259,30 @@ class System:
         self.K = self.K_lin + (rc.T * model.kb[contact]) @ rc
         self.C = self.C_lin + (rc.T * model.cb[contact]) @ rc
         self.pattern = np.array(pattern, dtype=np.int64)
+        self.kc = np.ascontiguousarray(np.hstack([self.K, self.C]))  # q̈ = M⁻¹(u − [K C]·x)
         self._levels = None
+        self._energy = None
         self._lock = None
         self.h = h
 
     def levels(self, count: int) -> np.ndarray:
-        """Step matrices [Φ | Γa | Γb | Γ1] for h, h/2, …, h/2^count, stacked for the
-        compiled loop (``_kernel.step_levels``: one exponential at the finest step, then
-        doubling in balanced variables)."""
+        """Step matrices [Φ | Γa | Γb] for h, h/2, …, h/2^count, stacked for the compiled
+        loop (``_kernel.step_levels``: one exponential at the finest step, then doubling in
+        balanced variables)."""
         if self._levels is None or self._levels.shape[0] != count + 1:
             self._levels = _kernel.step_levels(
-                self.K, self.C, 1.0 / self.m_r, self.h / 2**count, count, self.drag_i
+                self.K, self.C, 1.0 / self.m_r, self.h / 2**count, count
             )
         return self._levels
+
+    def energy(self, count: int) -> np.ndarray:
+        """The energy rows of the same steps (``_kernel.energy_levels``): the damping form
+        and the mean angle over a step, exact for the linear system as the steps are."""
+        if self._energy is None or self._energy.shape[0] != count + 1:
+            self._energy = _kernel.energy_levels(
+                self.K, self.C, 1.0 / self.m_r, self.h / 2**count, count
+            )
+        return self._energy
 
     def lock_matrix(self) -> np.ndarray:
         """λ = L·x + Wᵀ(τ + f0) for the locked joints."""
@@ -310,7 +331,10 @@ class Bank:
         k = len(self.systems)
         self.codes[c] = k
         self.systems.append(sys)
-        parts = (np.array(c), sys.levels(self.levels), sys.lock_matrix(), sys.g_full, sys.K_full)
+        parts = (
+            np.array(c), sys.levels(self.levels), sys.lock_matrix(), sys.g_full, sys.K_full,
+            sys.energy(self.levels), sys.kc,
+        )  # fmt: skip
         if not self._stack:  # room for 64 patterns; untouched memory costs no pages
             self._stack = [np.empty((64, *np.shape(a)), dtype=np.asarray(a).dtype) for a in parts]
         elif k == len(self._stack[0]):
@@ -321,12 +345,12 @@ class Bank:
 
     def arrays(self, theta0: np.ndarray):
         k = len(self.systems)
-        codes, steps, lms, gs, ks = (a[:k] for a in self._stack)
+        codes, steps, lms, gs, ks, forms, kcs = (a[:k] for a in self._stack)
         f0 = gs - ks @ theta0  # (S, n_full): constant spring forcing per pattern
         sys0 = self.systems[0]
         uconst = f0 @ sys0.T
         lconst = f0 @ sys0.W
-        return codes, steps, uconst, lms, lconst
+        return codes, steps, uconst, lms, lconst, forms, kcs
 
 
 # --------------------------------------------------------------------------- results
@@ -397,6 +421,9 @@ class _Run:
         self.ddot = np.zeros(len(model.band))  # mesh deflection accelerations, last step
         self.marks: list[tuple[float, np.ndarray, float]] = []  # (t, acc, impacts) at stops
         self.impact = 0.0
+        self.stored_initial: float | None = None  # before any impact at t = 0
+        self.t_now = 0.0  # where the run is, and its state, for an overflow's message
+        self.now: tuple[System, np.ndarray] | None = None
         self.steps_taken = 0
         self.progress = progress
         self.t0_wall = _time.perf_counter()
@@ -428,6 +455,8 @@ class _Run:
     def enter(self, theta: np.ndarray, omega: np.ndarray) -> tuple[System, np.ndarray, float]:
         """Map the full state into the current mode's coordinates: each merged group takes
         the momentum-conserving common speed; returns the kinetic energy that costs."""
+        if self.stored_initial is None:  # the state the run starts from, before any merge
+            self.stored_initial = self.stored_energy(theta, omega)
         sys = self.system(self.pattern_of(theta))
         T, m = sys.T, self.model.m
         q = (T.T @ (m * theta)) / sys.m_r
@@ -438,8 +467,10 @@ class _Run:
         return sys, np.concatenate([q, v]), max(loss, 0.0)
 
     def book(self, loss: float, t: float, why: str) -> None:
+        """Book the kinetic energy a merge cost; log it as an event unless it is rounding
+        (a lock at a slip speed that bisection left at 10⁻¹² of the speeds)."""
+        self.impact += loss
         if loss > 1e-9 * max(self.kinetic, 1e-300):
-            self.impact += loss
             self.events.append((t, "impact", f"{why}: {loss:.4g} J"))
 
     def forcing(self, sys: System, times: np.ndarray):
@@ -483,9 +514,10 @@ class _Run:
     def lock_torques(self, sys: System, x: np.ndarray, t: float) -> np.ndarray:
         tau, *_ = self.forcing(sys, np.array([t]))
         lam = sys.lock_matrix() @ x + (tau[0] + self.constant_forcing(sys)) @ sys.W
-        if sys.drag_i >= 0:
-            w = x[sys.n + sys.drag_i]
-            lam += sys.W[self.model.index[self.model.drag_body]] * (-self.model.drag_c * w * abs(w))
+        mode = sys.mode
+        if mode.drag_idx.size:
+            w = x[sys.n + mode.drag_idx]
+            lam += mode.l_drag @ (-mode.drag_cc * w * np.abs(w))
         return lam
 
     def decide(self, sys: System, x: np.ndarray, t: float) -> tuple[System, np.ndarray]:
@@ -630,6 +662,7 @@ class _Run:
             seg_t.append(rec_t)
             seg_x.append(rec_x)
             t = self.time(pos)
+            self.t_now, self.now = t, (sys, x)
             if event:
                 seg_t.append(np.array([t]))
                 seg_x.append(x[None].copy())
@@ -679,8 +712,7 @@ class _Run:
         sr = self.slip_rows(sys, slipping)
         ssign = np.array([self.slip[k] for k in slipping], dtype=float)
         smask = np.array([model.joints[k].element is not None for k in slipping], dtype=float)
-        drag = sys.drag_i >= 0
-        l_drag = W[model.index[model.drag_body]] if drag else np.zeros(len(sys.locked))
+        mode = sys.mode
         rec_x = np.empty((nsteps // stride + 2, 2 * sys.n))
         rec_p = np.empty(nsteps // stride + 2)
         bank = self.banks[(self.ideal, self.locked)]
@@ -692,25 +724,65 @@ class _Run:
         rb0 = model.Rb @ self.theta0  # the offsets, fixed while the topology is
         c0 = -(model.K_lin @ self.theta0) @ sys.T
         minv = 1.0 / sys.m_r
+        fault = np.zeros(1, dtype=np.int64)
         while True:
             arrays = bank.arrays(self.theta0)
             P0 = P
             status, P, s, nrec = _kernel.run(
                 x, P, P_end, sys.n, s, *arrays, U, lu, lcap, usrc, scap,
                 sys.rb, rb0, model.band, pattern,
-                sr, ssign, smask, l_drag, sys.drag_i, model.drag_c, self.h,
+                sr, ssign, smask, mode.drag_idx, mode.drag_cc, mode.l_drag, self.h,
                 stride * unit, g0 * unit, rec_x, rec_p, self.acc, self.contact_levels,
                 sys.K_lin, sys.C_lin, c0, minv,
-                model.kb, model.cb, sys.mode.rate, self.ddot, self.counts, banked,
+                model.kb, model.cb, mode.rate, self.ddot, self.counts, banked, fault,
             )  # fmt: skip
             self.steps_taken += -(-(P - P0) // unit)
             rec_t.append((g0 + rec_p[:nrec]) * self.h)
             rec_s.append(rec_x[:nrec].copy())
+            if status == 3:
+                raise self.nonfinite(bank.systems[s], x, self.time(g0 * unit + P), int(fault[0]))
             if status != 2:
                 break
             s = bank.add(self.system(pattern))
             banked = True
         return bank.systems[s], g0 * unit + P, status == 1, np.concatenate(rec_t), np.vstack(rec_s)
+
+    def nonfinite(self, sys: System, x: np.ndarray, t: float, index: int) -> ModelError:
+        """The error for a step at time t whose state entry ``index`` (of x, angles then
+        speeds) went non-finite; −1: its energy terms, from the fastest coordinate."""
+        n = sys.n
+        if index < 0 or not n:
+            with np.errstate(all="ignore"):
+                i = int(np.argmax(np.abs(x[n:]))) if n else 0
+            where = (
+                f"the energy terms overflow; {_bodies(sys.topo.groups[i])} turns at "
+                f"{abs(x[n + i]):.3g} rad/s"
+                if n
+                else "the energy terms overflow"
+            )
+        else:
+            i = index % n
+            where = ("speed of " if index >= n else "angle of ") + _bodies(sys.topo.groups[i])
+        return ModelError(
+            f"the run became non-finite at t = {t:.6g} s ({where})\n    hint: {_HINT}"
+        )
+
+    def overflow(self) -> ModelError:
+        """The error for an overflow met outside the compiled loop (at an event, in the
+        energies), at the last time the run reached."""
+        if self.now is None:  # at the start: the initial speeds
+            with np.errstate(all="ignore"):
+                i = int(np.argmax(np.abs(self.initial_speeds())))
+            return ModelError(
+                f"the run became non-finite at t = {self.t_now:.6g} s (the energies overflow; "
+                f"body '{self.model.names[i]}' starts at "
+                f"{abs(self.initial_speeds()[i]):.3g} rad/s)\n    hint: {_HINT}"
+            )
+        sys, x = self.now
+        with np.errstate(all="ignore"):
+            bad = np.flatnonzero(~np.isfinite(x))
+        index = int(bad[0]) if bad.size else -1
+        return self.nonfinite(sys, x, self.t_now, index)
 
     def close(self, sys: System, seg_t: list, seg_x: list) -> None:
         """Store a stretch of one mode, expanded to every body."""
@@ -775,7 +847,7 @@ class _Run:
         omega = np.column_stack([np.interp(t_out, t_s, om_s[:, j]) for j in range(om_s.shape[1])])
         pos = np.clip(np.searchsorted(t_s, t_out, side="right") - 1, 0, len(t_s) - 1)
         engaged = [labels[seg_s[p]] for p in pos]
-        e0 = self.stored_energy(th_all[0], om_all[0])
+        e0 = self.stored_initial
         e1 = self.stored_energy(*self.expand(sys, x))
         energy = {
             "source_work": float(self.acc[0]),
@@ -806,6 +878,13 @@ class _Run:
         )  # fmt: skip
         res.phases = phases(res, sc, self.events, [(0.0, np.zeros(5), 0.0), *self.marks])
         return res
+
+
+def _bodies(group: tuple[str, ...]) -> str:
+    """A coordinate named by its bodies."""
+    if len(group) == 1:
+        return f"body '{group[0]}'"
+    return "bodies " + ", ".join(f"'{b}'" for b in group) + " (locked together)"
 
 
 def _torque_corners(sc: Scenario) -> list[float]:
@@ -868,5 +947,19 @@ def phases(res: SimulationResult, sc: Scenario, events, marks) -> list[Phase]:
 
 
 def simulate(sc: Scenario, t: Transmission, progress: bool = False) -> SimulationResult:
-    """Run a scenario."""
-    return _Run(build_model(sc, t), progress).run()
+    """Run a scenario. A run whose numbers overflow (valid inputs, but a model that runs
+    away or values past double precision) is a ModelError saying when and where, not a
+    numpy warning and a result of nan."""
+    with np.errstate(over="raise", invalid="raise", divide="raise"):
+        try:
+            model = build_model(sc, t)
+        except (FloatingPointError, OverflowError):
+            raise ModelError(
+                "the model's matrices are not finite: its inertias, stiffnesses or loads "
+                f"overflow double precision\n    hint: {_HINT}"
+            ) from None
+        run = _Run(model, progress)
+        try:
+            return run.run()
+        except (FloatingPointError, OverflowError):
+            raise run.overflow() from None

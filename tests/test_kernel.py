@@ -26,10 +26,10 @@ def _graze(eps: float, phase: float) -> tuple[int, np.ndarray]:
         np.zeros(1),
     )
     patterns = (0, 1, -1)
-    steps = np.array([
-        _kernel.step_levels(kr + (kb[0] if p else 0.0), cr, minv, h / 2**levels, levels, -1)
-        for p in patterns
-    ])  # fmt: skip
+    steps, forms = (np.array([
+        f(kr + (kb[0] if p else 0.0), cr, minv, h / 2**levels, levels) for p in patterns
+    ]) for f in (_kernel.step_levels, _kernel.energy_levels))  # fmt: skip
+    kcs = np.array([np.hstack([kr + (kb[0] if p else 0.0), cr]) for p in patterns])
     uconst = np.array([[kb[0] * p * b] for p in patterns])
     a = b * (1 + eps)
     x = np.array([a * np.sin(phase), a * w * np.cos(phase)])
@@ -38,13 +38,15 @@ def _graze(eps: float, phase: float) -> tuple[int, np.ndarray]:
     status, P, _, _ = _kernel.run(
         x, 0, nh << levels, 1, 0,
         np.array([p + 1 for p in patterns], dtype=np.int64), steps, uconst,
-        np.zeros((3, 0, 2)), np.zeros((3, 0)),
+        np.zeros((3, 0, 2)), np.zeros((3, 0)), forms, kcs,
         np.zeros((nh + 1, 1)), np.zeros((nh + 1, 0)), np.zeros((nh + 1, 0)),
         np.zeros((nh + 1, 1)), np.zeros((nh + 1, 0)),
         np.ones((1, 1)), np.zeros(1), np.array([b]), np.zeros(1, dtype=np.int64),
-        np.zeros((0, 1)), np.zeros(0), np.zeros(0), np.zeros(0), -1, 0.0, h,
+        np.zeros((0, 1)), np.zeros(0), np.zeros(0), np.zeros(0, dtype=np.int64), np.zeros(0),
+        np.zeros((0, 0)), h,
         (1 << levels) * 10**6, 0, np.zeros((4, 2)), np.zeros(4), np.zeros(5), 4,
         kr, cr, np.zeros(1), minv, kb, cb, np.sqrt(w * w + kb[0]), np.zeros(1), counts, False,
+        np.zeros(1, dtype=np.int64),
     )  # fmt: skip
     assert status == 0 and P == nh << levels
     return int(counts[0]), x

@@ -80,9 +80,9 @@ def test_two_steps_of_a_level_are_one_of_the_level_above(system):
     u0, u1 = rng.standard_normal(n), rng.standard_normal(n)
     um = (u0 + u1) / 2
     for k in (0, 4, LEVELS - 1):
-        one = steps[k] @ np.concatenate([x, u0, u1, [0.0]])
-        half = steps[k + 1] @ np.concatenate([x, u0, um, [0.0]])
-        two = steps[k + 1] @ np.concatenate([half, um, u1, [0.0]])
+        one = steps[k] @ np.concatenate([x, u0, u1])
+        half = steps[k + 1] @ np.concatenate([x, u0, um])
+        two = steps[k + 1] @ np.concatenate([half, um, u1])
         scale = np.concatenate(
             [np.full(n, np.abs(one[:n]).max()), np.full(n, np.abs(one[n:]).max())]
         )
