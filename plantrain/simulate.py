@@ -770,13 +770,14 @@ class _Run:
     def overflow(self) -> ModelError:
         """The error for an overflow met outside the compiled loop (at an event, in the
         energies), at the last time the run reached."""
-        if self.now is None:  # at the start: the initial speeds
+        if self.now is None:  # before the first step: name the fastest initial speed
             with np.errstate(all="ignore"):
-                i = int(np.argmax(np.abs(self.initial_speeds())))
+                omega = self.initial_speeds()
+                i = int(np.argmax(np.abs(omega)))
             return ModelError(
-                f"the run became non-finite at t = {self.t_now:.6g} s (the energies overflow; "
-                f"body '{self.model.names[i]}' starts at "
-                f"{abs(self.initial_speeds()[i]):.3g} rad/s)\n    hint: {_HINT}"
+                f"the run became non-finite at t = {self.t_now:.6g} s, before its first step "
+                f"(the fastest: body '{self.model.names[i]}' at {abs(omega[i]):.3g} rad/s)"
+                f"\n    hint: {_HINT}"
             )
         sys, x = self.now
         with np.errstate(all="ignore"):
