@@ -267,22 +267,22 @@ class System:
 
     def levels(self, count: int) -> np.ndarray:
         """Step matrices [Φ | Γa | Γb] for h, h/2, …, h/2^count, stacked for the compiled
-        loop (``_kernel.step_levels``: one exponential at the finest step, then doubling in
+        loop (``_kernel.levels``: one exponential at the finest step, then doubling in
         balanced variables)."""
-        if self._levels is None or self._levels.shape[0] != count + 1:
-            self._levels = _kernel.step_levels(
-                self.K, self.C, 1.0 / self.m_r, self.h / 2**count, count
-            )
+        self._build(count)
         return self._levels
 
     def energy(self, count: int) -> np.ndarray:
-        """The energy rows of the same steps (``_kernel.energy_levels``): the damping form
-        and the mean angle over a step, exact for the linear system as the steps are."""
-        if self._energy is None or self._energy.shape[0] != count + 1:
-            self._energy = _kernel.energy_levels(
+        """The energy rows of the same steps: the damping form and the mean angle over a
+        step, exact for the linear system as the steps are (``_kernel.levels``)."""
+        self._build(count)
+        return self._energy
+
+    def _build(self, count: int) -> None:
+        if self._levels is None or self._levels.shape[0] != count + 1:
+            self._levels, self._energy = _kernel.levels(
                 self.K, self.C, 1.0 / self.m_r, self.h / 2**count, count
             )
-        return self._energy
 
     def lock_matrix(self) -> np.ndarray:
         """λ = L·x + Wᵀ(τ + f0) for the locked joints."""

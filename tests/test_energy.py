@@ -145,11 +145,14 @@ def test_a_brake_on_a_spinning_ring_at_t0_books_its_impact(tmp_path):
 # --------------------------------------------------------------------------- exact damping
 
 
+@pytest.mark.parametrize("resolution", [10, 1], ids=["levels=10", "levels=1"])
 @pytest.mark.parametrize("wh", [2 * np.pi, 10.0], ids=["wh=2pi", "wh=10"])
-def test_damping_of_a_stiff_shaft_at_a_long_step(tmp_path, wh):
+def test_damping_of_a_stiff_shaft_at_a_long_step(tmp_path, wh, resolution):
     """A lightly damped shaft mode stepped at ω·h = 2π (each step ends on the same phase:
     a trapezoid rule books the peak power) and at ω·h = 10: the dissipated energy is the
-    damped oscillator's, and the balance closes."""
+    damped oscillator's, and the balance closes. With 10 levels the finest step is short
+    (its energy rows from Taylor series, then doubled), with one it is h/2, ω·h/2 ≥ π (Van
+    Loan's exponential)."""
     h, dw, zeta, n_steps = 0.01, 10.0, 5e-4, 100
     w = wh / h
     k, c = MU * w * w, 2 * zeta * MU * w
@@ -157,6 +160,7 @@ def test_damping_of_a_stiff_shaft_at_a_long_step(tmp_path, wh):
         tmp_path,
         _two({"stiffness": float(k), "damping": float(c)}, clutch=False),
         {"duration": n_steps * h, "step": h, "sample_rate": 1 / h,
+         "event_resolution": resolution, "contact_refinement": 1,
          "initial_speeds": {"a": dw, "b": 0.0}},
     )  # fmt: skip
     e = r.energy
@@ -169,6 +173,23 @@ def test_damping_of_a_stiff_shaft_at_a_long_step(tmp_path, wh):
     assert lost > 0.2 * 0.5 * MU * dw**2  # a real part of the energy goes
     assert e["damping"] == pytest.approx(lost, rel=1e-9)
     assert abs(e["balance_error"]) < 1e-10 * e["stored_initial"]
+
+
+def test_energy_rows_doubled_from_a_short_step_match_those_of_the_long_step():
+    """The energy rows of a level reached by doubling from the finest step (Taylor series
+    there) against those of the same step computed directly (Van Loan's exponential), for
+    a stiff, damped 3-body chain with one free rigid mode (ω·h = 13 at the longest step); and
+    the step matrices too. Ten doublings round to ~1e-12 of the largest entry."""
+    m = np.array([0.02, 0.003, 0.05])
+    k1, k2 = 4e5, 1e5
+    K = np.array([[k1, -k1, 0.0], [-k1, k1 + k2, -k2], [0.0, -k2, k2]])
+    C = 1e-4 * K + np.diag([0.01, 0.0, 0.0])
+    h, count = 1e-3, 10
+    steps, forms = _kernel.levels(K, C, 1 / m, h / 2**count, count)
+    for level in (0, 4, 7):
+        s_direct, f_direct = _kernel.levels(K, C, 1 / m, h / 2**level, 0)
+        assert np.abs(forms[level] - f_direct[0]).max() <= 1e-11 * np.abs(f_direct[0]).max()
+        assert np.abs(steps[level] - s_direct[0]).max() <= 1e-11 * np.abs(s_direct[0]).max()
 
 
 def test_a_ramp_torque_on_a_stiff_shaft_against_a_fine_reference(tmp_path):
