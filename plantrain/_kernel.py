@@ -9,7 +9,7 @@ locate the event by bisection.
 
 The energy terms of a step are integrated as exactly as the state: the damping by a
 quadratic form, the work of forcing linear over the step from the mean angle over it, both
-from exponentials of the same system (``energy_levels``). A step whose state is not finite
+with the same propagator as the state (``levels``). A step whose state is not finite
 ends the call (status 3).
 """
 
@@ -525,7 +525,7 @@ def _book(x, xn, u0, u1, n, forms, s, lev, kc, minv, us0, us1, sc0, sc1, sr, ssi
     """The energy terms of a step x → xn of the linear system (forcing u0 → u1, drag held),
     exact for it: the damping ∫q̇ᵀCq̇ dt as a quadratic form, and the mean of q − q(start)
     over the step (which the work of forcing linear in time needs), as rows, both in
-    w = (q̇, q̈, u1 − u0) at the step's start (``energy_levels``). The form is symmetric, and
+    w = (q̇, q̈, u1 − u0) at the step's start (``levels``). The form is symmetric, and
     most of Δu is zero (forcing that does not change over the step): its rows and columns
     are summed only where it is not."""
     for i in range(n):
