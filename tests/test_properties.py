@@ -481,7 +481,7 @@ def _close(a: float, b: float, rel: float = 1e-7, abs_: float = 1e-9) -> bool:
     return abs(a - b) <= rel * max(abs(a), abs(b)) + abs_
 
 
-@_settings(60)
+@_settings(100)
 @given(designs())
 def test_rigid_view_matches_willis_in_fractions(d: Design):
     note(d.text)
@@ -528,7 +528,7 @@ def test_rigid_view_matches_willis_in_fractions(d: Design):
 # --------------------------------------------------------------------------- 3. matrices, modes
 
 
-@_settings(30)
+@_settings(40)
 @given(designs())
 def test_reduced_matrices_and_rigid_body_modes(d: Design):
     note(d.text)
@@ -662,7 +662,7 @@ def scenarios(draw, d: Design) -> dict:
 _LOSSES = ("damping", "clutch_slip", "friction", "drag", "impacts")
 
 
-@_settings(12, shrink=_SHRINK_RUNS)
+@_settings(30, shrink=_SHRINK_RUNS)
 @given(st.data())
 def test_random_scenarios_stay_finite_and_balance_energy(data):
     d = data.draw(designs(max_sets=3, max_elements=4))
@@ -677,8 +677,123 @@ def test_random_scenarios_stay_finite_and_balance_energy(data):
     assert np.all(np.isfinite(r.theta)) and np.all(np.isfinite(r.omega))
     e = r.energy
     assert all(math.isfinite(v) for v in e.values()), e
+    scale = abs(e["source_work"]) + e["stored_initial"] + e["stored_final"]
+    scale += sum(abs(e[k]) for k in _LOSSES)
+    # passive elements only: the stored energy grows by the source work at most, whatever
+    # the account books where
+    gain = e["stored_final"] - e["stored_initial"]
+    assert gain <= e["source_work"] + 1e-6 * scale, f"stored energy grew by {gain}: {e}"
     for k in _LOSSES:
-        assert e[k] >= -1e-9 * (abs(e["source_work"]) + e["stored_initial"] + 1e-300), (k, e)
+        assert e[k] >= -1e-9 * scale, f"negative loss {k}: {e}"
+    assert abs(e["balance_error"]) <= 1e-6 * scale, e
+
+
+def test_a_friction_clutch_on_a_ringing_sun_creates_no_energy():
+    """Found by the property above (shrunk by hand): a light sun rings against its planets
+    (9.5e4 rad/s, a period of 66 µs, under the 100 µs step) while a friction clutch joins
+    it to the ring. Coulomb friction can only take energy out, so with no source the stored
+    energy must fall."""
+    train = {
+        "title": "one simple set, a friction clutch between sun and ring",
+        "input": "s1",
+        "output": "r1",
+        "bodies": [
+            {"id": "s1", "kind": "sun", "inertia": 1.0e-5},
+            {"id": "c1", "kind": "carrier", "inertia": 0.1},
+            {"id": "r1", "kind": "ring", "inertia": 0.08873},
+            {"id": "p1", "kind": "planet", "inertia": 5.0e-4},
+        ],
+        "planetary_sets": [
+            {
+                "id": "set1",
+                "carrier": "c1",
+                "members": {"sun": "s1", "planet": "p1", "ring": "r1"},
+                "planets": 3,
+                "teeth": {"sun": 12, "planet": 29, "ring": 70},
+                "module": 0.003,
+            }
+        ],
+        "mesh_defaults": {"stiffness": 1.0e8},
+        "clutches": [{"id": "C", "between": ["s1", "r1"]}],
+    }
+    scenario = {
+        "title": "the sun spinning, everything else at rest, the clutch applied at once",
+        "transmission": "train.yaml",
+        "duration": 0.005,
+        "initial_speeds": {"s1": 10.0},
+        "schedule": [{"time": 0.0, "engage": ["C"]}],
+        "elements": {"C": {"model": "friction", "capacity": 10.0}},
+    }
+    with tempfile.TemporaryDirectory() as tmp:
+        Path(tmp, "train.yaml").write_text(yaml.safe_dump(train, sort_keys=False))
+        Path(tmp, "scenario.yaml").write_text(yaml.safe_dump(scenario, sort_keys=False))
+        r = simulate(*load_scenario(Path(tmp, "scenario.yaml")))
+    e = r.energy
+    assert e["source_work"] == 0.0
+    assert e["stored_final"] <= e["stored_initial"], e
+    assert e["clutch_slip"] >= 0.0, e
+
+
+def test_energy_closes_across_contact_changes_of_a_damped_mesh():
+    """Found by the property above (shrunk, then cut by hand): a double-pinion set with its
+    ring linked to its sun, backlash 5 µm and damped meshes; the sun is braked at 0.6 ms.
+    Two contact changes; the account misses 1.4e-10 J of 4.7e-6 J moved (3e-5). Without
+    backlash, without ring–planet damping, at event_resolution 16 or with h = 1e-5 it
+    closes to 1e-9 or better, so the bound here is not beyond the method."""
+    z = {"sun": 0.016914467174146353, "planet_inner": 0.021143083967682937}
+    z |= {"planet_outer": 0.042286167935365875, "ring": 0.143772970980244}
+    train = {
+        "title": "one double-pinion set, ring linked to sun",
+        "input": "s1",
+        "output": "c1",
+        "bodies": [
+            {"id": "s1", "kind": "sun", "inertia": 1.0e-5},
+            {"id": "c1", "kind": "carrier", "inertia": 0.1},
+            {"id": "r1", "kind": "ring", "inertia": 1.0e-5},
+            {"id": "pi1", "kind": "planet", "inertia": 0.1},
+            {"id": "po1", "kind": "planet", "inertia": 0.1},
+        ],
+        "planetary_sets": [
+            {
+                "id": "set1",
+                "type": "double-pinion",
+                "carrier": "c1",
+                "members": {
+                    "sun": "s1",
+                    "planet_inner": "pi1",
+                    "planet_outer": "po1",
+                    "ring": "r1",
+                },
+                "planets": 3,
+                "radii": z,
+            }
+        ],
+        "mesh_defaults": {"stiffness": 1.0e7, "damping": 2000.0},
+        "links": [{"id": "L", "between": ["r1", "s1"]}],
+        "brakes": [{"id": "B1", "body": "s1"}],
+    }
+    scenario = {
+        "title": "a torque ramp on the sun, then the sun braked",
+        "transmission": "train.yaml",
+        "duration": 0.002,
+        "torques": [
+            {
+                "type": "ramp",
+                "body": "s1",
+                "start": 0.0,
+                "end": 0.0025,
+                "initial": 0.0,
+                "final": 1.0,
+            }
+        ],
+        "backlash": {"default": 5.0e-6},
+        "schedule": [{"time": 0.0006, "engage": ["B1"]}],
+    }
+    with tempfile.TemporaryDirectory() as tmp:
+        Path(tmp, "train.yaml").write_text(yaml.safe_dump(train, sort_keys=False))
+        Path(tmp, "scenario.yaml").write_text(yaml.safe_dump(scenario, sort_keys=False))
+        r = simulate(*load_scenario(Path(tmp, "scenario.yaml")))
+    e = r.energy
     scale = abs(e["source_work"]) + e["stored_initial"] + e["stored_final"]
     scale += sum(abs(e[k]) for k in _LOSSES)
     assert abs(e["balance_error"]) <= 1e-6 * scale, e
