@@ -195,12 +195,20 @@ class Mode:
         self.K_lin = T.T @ model.K_lin @ T  # without the backlash meshes: for the kernel's
         self.C_lin = T.T @ model.C_lin @ T  # own right-hand side at contact changes
         self.rb = model.Rb @ T
-        # the fastest mode any contact pattern can have (every mesh in contact): it sizes
-        # the pieces of an event step
+        # the fastest rate any contact pattern can have (every mesh in contact): it sizes
+        # the pieces of an event step. The damping counts: a damped mesh on a light body
+        # decays at c·r²/J, faster than its stiffness rings (2e6 against 1e5 1/s)
         k_all = self.K_lin + (self.rb.T * model.kb) @ self.rb
+        c_all = self.C_lin + (self.rb.T * model.cb) @ self.rb
         scale = 1.0 / np.sqrt(self.m_r)
         top = np.linalg.eigvalsh(scale[:, None] * k_all * scale[None, :])[-1]
-        self.rate = float(np.sqrt(max(top, 1.0)))
+        n = self.n
+        A = np.zeros((2 * n, 2 * n))
+        A[:n, n:] = np.eye(n)
+        A[n:, :n] = -k_all / self.m_r[:, None]
+        A[n:, n:] = -c_all / self.m_r[:, None]
+        damped = np.max(np.abs(np.linalg.eigvals(A))) if n else 0.0
+        self.rate = float(max(np.sqrt(max(top, 1.0)), damped))
         self.locked = sorted(locked)
         # λ_e = W[:, e]ᵀ·F_full: the torque each locked joint carries, accelerations eliminated
         self.W = _lock_weights(model, T, self.m_r, ideal, self.locked)
@@ -236,7 +244,7 @@ def _lock_weights(model: Model, T: np.ndarray, m_r: np.ndarray, ideal, locked: l
         s = np.zeros(len(names))
         for body in side:
             s[model.index[body]] = 1.0
-        W[:, col] = P.T @ s - s
+        W[:, col] = P @ s - s
     return W
 
 

@@ -328,7 +328,7 @@ T_SLIP = W0 / (TC * (1 / I1 + 1 / I2))  # 0.2857 s
 W_COMMON = I1 * W0 / (I1 + I2)
 
 
-def _clutch_run(tmp_path, drive=None, h=1e-4, capacity=TC, mu=1.0, fill=0.0):
+def _clutch_run(tmp_path, drive=None, h=1e-4, capacity=TC, mu=1.0, fill=0.0, on="a"):
     sc = {
         "duration": 0.7,
         "step": h,
@@ -337,7 +337,7 @@ def _clutch_run(tmp_path, drive=None, h=1e-4, capacity=TC, mu=1.0, fill=0.0):
         "schedule": [{"time": T1, "engage": ["C"]}],
     }
     if drive is not None:
-        sc["torques"] = [{"type": "step", "body": "a", "time": T_DRIVE, "after": drive}]
+        sc["torques"] = [{"type": "step", "body": on, "time": T_DRIVE, "after": drive}]
     return _run(tmp_path, _two(I1, I2), sc)
 
 
@@ -407,6 +407,33 @@ def test_locked_friction_clutch_under_a_drive_torque(tmp_path, drive, slips):
         np.testing.assert_allclose(a[late], W_COMMON + (drive - TC) / I1 * dt, atol=tol)
         np.testing.assert_allclose(b[late], W_COMMON + TC / I2 * dt, atol=TC * h / I2)
         assert np.all(a[late] > b[late])
+
+
+@pytest.mark.parametrize(
+    "drive, slips", [(2.0 * TC, False), (4.0 * TC, True)], ids=["holds", "slips"]
+)
+def test_locked_friction_clutch_driven_on_its_other_side(tmp_path, drive, slips):
+    """The torque τ on I₂ (the clutch's b side): the clutch carries τ·I₁/(I₁+I₂), 2.9 N·m
+    of 5 at τ = 10 N·m, so it holds; at 20 N·m it carries 5.7 and slips, I₂ at
+    (τ − T_c)/I₂ and I₁ at T_c/I₁. (The torque it carries was once weighed with the wrong
+    side's inertia, τ·I₂/(I₁+I₂), so it slipped at 10 N·m.)"""
+    h = 1e-4
+    r = _clutch_run(tmp_path, drive, h, on="b")
+    carried = drive * I1 / (I1 + I2)
+    assert (carried > TC) == slips
+    breaks = _events(r, "slip", "C")
+    a, b = r.speed("a"), r.speed("b")
+    late = r.t > T_DRIVE + 2 * h
+    dt = r.t[late] - T_DRIVE
+    if not slips:
+        assert breaks == []
+        np.testing.assert_allclose(b[late], W_COMMON + drive / (I1 + I2) * dt, atol=drive * h / I2)
+        assert np.max(np.abs(a - b)[r.t > T1 + T_SLIP + 2 * h]) < 1e-9 * W0
+    else:
+        assert breaks == [pytest.approx(T_DRIVE, abs=h)]
+        np.testing.assert_allclose(b[late], W_COMMON + (drive - TC) / I2 * dt, atol=drive * h / I2)
+        np.testing.assert_allclose(a[late], W_COMMON + TC / I1 * dt, atol=TC * h / I1)
+        assert np.all(b[late] > a[late])
 
 
 # --------------------------------------------------------------------------- 4. Coulomb friction
