@@ -205,6 +205,81 @@ def _separation_level(x, n, rb, rb0, band, pattern, ddot, h, lev, top):
 
 
 @njit(cache=True)
+def _slip_rates(x, u, n, sr, kc, minv, qdd, out_v, out_a):
+    """Slip speeds and slip accelerations of the slipping elements at state x (forcing u):
+    q̈ = M⁻¹(u − [K C]·x) of the stretch's linear system. ``qdd`` receives q̈."""
+    for i in range(n):
+        f = u[i]
+        for j in range(2 * n):
+            f -= kc[i, j] * x[j]
+        qdd[i] = minv[i] * f
+    for j in range(sr.shape[0]):
+        v = 0.0
+        a = 0.0
+        for i in range(n):
+            v += sr[j, i] * x[n + i]
+            a += sr[j, i] * qdd[i]
+        out_v[j] = v
+        out_a[j] = a
+
+
+@njit(cache=True)
+def _slip_level(x, n, sr, ssign, kc, minv, qdd, sv, sa, h, lev, top):
+    """The first level from ``lev`` (at most ``top``) whose step cannot take a slipping
+    element's slip speed to zero: its margin exceeds what its slip acceleration and jerk
+    (q⃛ = −M⁻¹[K C]·(q̇, q̈), the forcing's rate left out) cover in the step,
+    |a|·τ + |j|·τ²/2. For one mode of rate ω plus a mean, at ω·τ ≥ 2 this is at least twice
+    the oscillation's amplitude, so a step it lets through does not reverse the slip."""
+    for j in range(sr.shape[0]):
+        margin = ssign[j] * sv[j]
+        jerk = 0.0
+        for i in range(n):
+            if sr[j, i] == 0.0:
+                continue
+            f = 0.0
+            for k in range(n):
+                f -= kc[i, k] * x[n + k] + kc[i, n + k] * qdd[k]
+            jerk += sr[j, i] * minv[i] * f
+        while lev < top:
+            tau = h / (1 << lev)
+            if margin >= abs(sa[j]) * tau + 0.5 * abs(jerk) * tau * tau:
+                break
+            lev += 1
+    return lev
+
+
+@njit(cache=True)
+def _slip_reverses(sv0, sa0, sv1, sa1, ssign, tau):
+    """A slipping element whose slip speed, as the cubic through its values and rates at the
+    step's ends, changes sign within the step (the ends alone may not show it)."""
+    for j in range(ssign.size):
+        da = ssign[j] * sv0[j]
+        db = ssign[j] * sv1[j]
+        ma = ssign[j] * sa0[j] * tau
+        mb = ssign[j] * sa1[j] * tau
+        if min(da, db) - (4.0 / 27.0) * (abs(ma) + abs(mb)) > 0.0:
+            continue
+        a = 6.0 * (da - db) + 3.0 * (ma + mb)
+        b = -6.0 * (da - db) - 4.0 * ma - 2.0 * mb
+        c = ma
+        for k in range(2):
+            if abs(a) > 1e-300:
+                disc = b * b - 4.0 * a * c
+                if disc < 0.0:
+                    break
+                r = (-b + (1.0 if k == 0 else -1.0) * np.sqrt(disc)) / (2.0 * a)
+            elif abs(b) > 1e-300:
+                if k == 1:
+                    break
+                r = -c / b
+            else:
+                break
+            if 0.0 < r < 1.0 and _hermite(r, da, ma, db, mb) < 0.0:
+                return True
+    return False
+
+
+@njit(cache=True)
 def _rhs(y, frac, u0, u1, n, kr, cr, c0, minv, rb, rb0, kb, cb, band, pattern, q0, out):
     """ẏ of the reduced system in contact pattern ``pattern``, forcing at fraction ``frac``
     of the step (linear between u0 and u1, drag included and held): the same model the step
@@ -351,6 +426,12 @@ def run(
     dv = np.empty(drag_idx.size)
     wk = np.empty(3 * n)  # (q̇, q̈, Δu) at a step's start: its energy terms follow
     dq = np.empty(n)  # the mean over an event step of q − q(start)
+    nsr = sr.shape[0]
+    qdd = np.empty(n)
+    sv0 = np.empty(nsr)  # slip speeds and accelerations at a step's two ends
+    sa0 = np.empty(nsr)
+    sv1 = np.empty(nsr)
+    sa1 = np.empty(nsr)
 
     p = P / unit
     _interp(usrc, p, us0)
@@ -377,11 +458,19 @@ def run(
             lev += 1
         if lev < contact_levels:
             lev = _separation_level(x, n, rb, rb0, band, pattern, ddot, h, lev, contact_levels)
-        span_units = 1 << (levels - lev)
-        span = span_units / unit
         p = P / unit
         counts[0] += 1
         _drags(x, n, drag_idx, drag_cc, dv)
+        slips = nsr > 0 and lev < levels
+        if slips:  # a slip that may reverse within the step: a shorter step
+            _forcing(U, uc, p, 0.0, u0, u1)
+            _add_drags(drag_idx, dv, u0, u1)
+            _slip_rates(x, u0, n, sr, kc, minv, qdd, sv0, sa0)
+            if lev < contact_levels:
+                lev = _slip_level(x, n, sr, ssign, kc, minv, qdd, sv0, sa0, h, lev,
+                                  contact_levels)  # fmt: skip
+        span_units = 1 << (levels - lev)
+        span = span_units / unit
         _forcing(U, uc, p, span, u0, u1)
         _add_drags(drag_idx, dv, u0, u1)
         _step(x, steps, s, lev, u0, u1, z, xn)
@@ -394,6 +483,9 @@ def run(
                          now, delta)  # fmt: skip
         if not crossed and lev < levels:
             crossed = _brief_contact(x, xn, n, rb, rb0, band, pattern, span * h)
+        if not crossed and slips:
+            _slip_rates(xn, u1, n, sr, kc, minv, qdd, sv1, sa1)
+            crossed = _slip_reverses(sv0, sa0, sv1, sa1, ssign, span * h)
         if crossed and lev < levels:
             floor = lev + 1  # retry from the same point with half the step
             hunting = True
