@@ -427,7 +427,9 @@ def run(
     wk = np.empty(3 * n)  # (q̇, q̈, Δu) at a step's start: its energy terms follow
     dq = np.empty(n)  # the mean over an event step of q − q(start)
     nsr = sr.shape[0]
-    qdd = np.empty(n)
+    qdd = np.empty(n)  # q̈ at the step's start and (qdd1) at its end
+    qdd1 = np.empty(n)
+    start_ok = False  # sv0, sa0, qdd hold the slip rates at x
     sv0 = np.empty(nsr)  # slip speeds and accelerations at a step's two ends
     sa0 = np.empty(nsr)
     sv1 = np.empty(nsr)
@@ -462,10 +464,13 @@ def run(
         counts[0] += 1
         _drags(x, n, drag_idx, drag_cc, dv)
         slips = nsr > 0 and lev < levels
+        end_ok = False
         if slips:  # a slip that may reverse within the step: a shorter step
-            _forcing(U, uc, p, 0.0, u0, u1)
-            _add_drags(drag_idx, dv, u0, u1)
-            _slip_rates(x, u0, n, sr, kc, minv, qdd, sv0, sa0)
+            if not start_ok:
+                _forcing(U, uc, p, 0.0, u0, u1)
+                _add_drags(drag_idx, dv, u0, u1)
+                _slip_rates(x, u0, n, sr, kc, minv, qdd, sv0, sa0)
+                start_ok = True
             if lev < contact_levels:
                 lev = _slip_level(x, n, sr, ssign, kc, minv, qdd, sv0, sa0, h, lev,
                                   contact_levels)  # fmt: skip
@@ -484,8 +489,9 @@ def run(
         if not crossed and lev < levels:
             crossed = _brief_contact(x, xn, n, rb, rb0, band, pattern, span * h)
         if not crossed and slips:
-            _slip_rates(xn, u1, n, sr, kc, minv, qdd, sv1, sa1)
+            _slip_rates(xn, u1, n, sr, kc, minv, qdd1, sv1, sa1)
             crossed = _slip_reverses(sv0, sa0, sv1, sa1, ssign, span * h)
+            end_ok = not crossed
         if crossed and lev < levels:
             floor = lev + 1  # retry from the same point with half the step
             hunting = True
@@ -557,6 +563,15 @@ def run(
         for i in range(2 * n):
             x[i] = xn[i]
         P += span_units
+        # the end's slip rates are the next step's start's, unless drag (evaluated afresh
+        # at each start) changes the forcing there
+        start_ok = end_ok and drag_idx.size == 0
+        if start_ok:
+            for j in range(nsr):
+                sv0[j] = sv1[j]
+                sa0[j] = sa1[j]
+            for i in range(n):
+                qdd[i] = qdd1[i]
         # hunting an event: when this step, the first half of the rest of the step that
         # crossed, did not cross, the other half does: go straight to its first half. (It
         # may not, after a touch too brief for the finest step: the hunt then ends with it.)
