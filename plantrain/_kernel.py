@@ -153,6 +153,25 @@ def _hermite(s, da, ma, db, mb):
 
 
 @njit(cache=True)
+def _turning_points(da, ma, db, mb):
+    """The extrema s of the Hermite cubic through (0, da, ma) and (1, db, mb): the roots of
+    its derivative a s² + b s + c (per unit s), NaN where there is none."""
+    a = 6.0 * (da - db) + 3.0 * (ma + mb)
+    b = -6.0 * (da - db) - 4.0 * ma - 2.0 * mb
+    c = ma
+    r0 = r1 = np.nan
+    if abs(a) > 1e-300:
+        disc = b * b - 4.0 * a * c
+        if disc >= 0.0:
+            root = np.sqrt(disc)
+            r0 = (-b + root) / (2.0 * a)
+            r1 = (-b - root) / (2.0 * a)
+    elif abs(b) > 1e-300:
+        r0 = -c / b
+    return r0, r1
+
+
+@njit(cache=True)
 def _brief_contact(x, xn, n, rb, rb0, band, pattern, tau):
     """A free mesh (pattern 0 at both ends) that touched within the step: the cubic through
     δ and δ' at the step's ends leaves the dead band between them."""
@@ -164,21 +183,8 @@ def _brief_contact(x, xn, n, rb, rb0, band, pattern, tau):
         ma, mb = va * tau, vb * tau
         if max(abs(da), abs(db)) + (4.0 / 27.0) * (abs(ma) + abs(mb)) <= band[j]:
             continue  # |h00|, |h01| ≤ 1 summing to 1 and |h10|, |h11| ≤ 4/27: it cannot leave
-        a = 6.0 * (da - db) + 3.0 * (ma + mb)
-        b = -6.0 * (da - db) - 4.0 * ma - 2.0 * mb
-        c = ma
-        for k in range(2):
-            if abs(a) > 1e-300:
-                disc = b * b - 4.0 * a * c
-                if disc < 0.0:
-                    break
-                r = (-b + (1.0 if k == 0 else -1.0) * np.sqrt(disc)) / (2.0 * a)
-            elif abs(b) > 1e-300:
-                if k == 1:
-                    break
-                r = -c / b
-            else:
-                break
+        r0, r1 = _turning_points(da, ma, db, mb)
+        for r in (r0, r1):
             if 0.0 < r < 1.0 and abs(_hermite(r, da, ma, db, mb)) > band[j]:
                 return True
     return False
@@ -259,21 +265,8 @@ def _slip_reverses(sv0, sa0, sv1, sa1, ssign, tau):
         mb = ssign[j] * sa1[j] * tau
         if min(da, db) - (4.0 / 27.0) * (abs(ma) + abs(mb)) > 0.0:
             continue
-        a = 6.0 * (da - db) + 3.0 * (ma + mb)
-        b = -6.0 * (da - db) - 4.0 * ma - 2.0 * mb
-        c = ma
-        for k in range(2):
-            if abs(a) > 1e-300:
-                disc = b * b - 4.0 * a * c
-                if disc < 0.0:
-                    break
-                r = (-b + (1.0 if k == 0 else -1.0) * np.sqrt(disc)) / (2.0 * a)
-            elif abs(b) > 1e-300:
-                if k == 1:
-                    break
-                r = -c / b
-            else:
-                break
+        r0, r1 = _turning_points(da, ma, db, mb)
+        for r in (r0, r1):
             if 0.0 < r < 1.0 and _hermite(r, da, ma, db, mb) < 0.0:
                 return True
     return False
