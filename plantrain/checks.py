@@ -9,7 +9,7 @@ from typing import Any
 
 from .errors import Issue, shorten
 from .io import SourceMap
-from .messages import close_matches
+from .messages import close_matches, did_you_mean
 from .oddities import oddities, ring_fit
 from .schema import (
     GROUND,
@@ -62,12 +62,11 @@ def _geometry_issues(part: Geared, where: Where, roles, smap: SourceMap) -> list
             )
     for role in geo:
         if role not in roles:
-            close = close_matches(role, list(roles))
             issues.append(
                 smap.issue(
                     f"'{shorten(role)}' is not a member here",
                     (*where, name, role),
-                    (f"did you mean {close}? " if close else "") + f"members: {', '.join(roles)}",
+                    did_you_mean(role, list(roles), f"members: {', '.join(roles)}"),
                     at_key=True,
                 )
             )
@@ -182,13 +181,11 @@ def check(t: Transmission, smap: SourceMap) -> tuple[list[Issue], list[Issue]]:
         ref(ps.carrier, (*where, "carrier"))
         for role in ps.members:
             if role not in ps.roles:
-                close = close_matches(role, list(ps.roles))
                 errors.append(
                     smap.issue(
                         f"'{shorten(role)}' is not a member of a {ps.type} set",
                         (*where, "members", role),
-                        (f"did you mean {close}? " if close else "")
-                        + f"members: {', '.join(ps.roles)}",
+                        did_you_mean(role, list(ps.roles), f"members: {', '.join(ps.roles)}"),
                         at_key=True,
                     )
                 )
@@ -237,13 +234,12 @@ def check(t: Transmission, smap: SourceMap) -> tuple[list[Issue], list[Issue]]:
             errors += _ring_size(ps, where, smap)
         for name in ps.meshes:
             if name not in ps.mesh_layout:
-                close = close_matches(name, list(ps.mesh_layout))
+                layout = list(ps.mesh_layout)
                 errors.append(
                     smap.issue(
                         f"'{shorten(name)}' is not a mesh of a {ps.type} set",
                         (*where, "meshes", name),
-                        (f"did you mean {close}? " if close else "")
-                        + f"meshes: {', '.join(ps.mesh_layout)}",
+                        did_you_mean(name, layout, f"meshes: {', '.join(layout)}"),
                         at_key=True,
                     )
                 )

@@ -26,6 +26,13 @@ def close_matches(word: str, options: list[str]) -> str | None:
     return ", ".join(f"'{m}'" for m in match) if match else None
 
 
+def did_you_mean(word: str, options: list[str], then: str | None = None) -> str | None:
+    """A hint for a misspelt ``word``: the closest ``options``, if any, then ``then``."""
+    close = close_matches(word, options)
+    guess = f"did you mean {close}?" if close else None
+    return " ".join(part for part in (guess, then) if part) or None
+
+
 def _strip(kind: Any) -> tuple[Any, str | None]:
     """Annotated and Optional away; the discriminator field of a tagged union, if any."""
     disc = None
@@ -222,11 +229,10 @@ def _union_issue(step: _UnionStep, err: dict[str, Any], data: Any, smap: SourceM
     give = f"give `{step.discriminator}:` one of {', '.join(tags)}"
     if isinstance(value, dict) and step.discriminator in value:
         tag = value[step.discriminator]
-        close = close_matches(str(tag), tags)
         return smap.issue(
             f"unknown {step.discriminator} {shorten(repr(tag))}: {give}",
             (*step.path, step.discriminator),
-            (f"did you mean {close}? " if close else "") + f"see {_doc(root)}",
+            did_you_mean(str(tag), tags, f"see {_doc(root)}"),
         )
     if isinstance(value, dict):
         return smap.issue(
@@ -273,9 +279,7 @@ def _hint_for(err: dict[str, Any], walk: _Walk, root: type[BaseModel]) -> str | 
         if not _is_model(walk.parent):
             return None
         fields = list(walk.parent.model_fields)
-        close = close_matches(str(path[-1]), fields)
-        allowed = ", ".join(fields)
-        return (f"did you mean {close}? " if close else "") + f"allowed fields: {allowed}"
+        return did_you_mean(str(path[-1]), fields, f"allowed fields: {', '.join(fields)}")
     if kind == "missing":
         return f"add `{shorten(path[-1])}:` here (see {_doc(root)})"
     if kind in ("greater_than", "greater_than_equal"):
@@ -283,7 +287,7 @@ def _hint_for(err: dict[str, Any], walk: _Walk, root: type[BaseModel]) -> str | 
     if kind in _FLOAT_ERRORS:
         if isinstance(err.get("input"), bool):
             return f"`{str(err['input']).lower()}` is a yes/no value; write a number, e.g. 2.56e8"
-        if isinstance(err.get("input"), str) and _is_number(err["input"]):
+        if isinstance(err.get("input"), str) and is_number(err["input"]):
             return "write the number without quotes: quoted, it is a text"
         return "write a plain number in SI units, e.g. 2.56e8"
     if kind == "finite_number":
@@ -292,12 +296,12 @@ def _hint_for(err: dict[str, Any], walk: _Walk, root: type[BaseModel]) -> str | 
         return "ids start with a letter or _ and hold letters, digits, _ . -"
     if kind == "literal_error":
         options = re.findall(r"'([^']*)'", str(err.get("ctx", {}).get("expected", "")))
-        close = close_matches(str(err.get("input")), options)
-        return f"did you mean {close}?" if close else None
+        return did_you_mean(str(err.get("input")), options)
     return None
 
 
-def _is_number(text: str) -> bool:
+def is_number(text: str) -> bool:
+    """Whether a text reads as a number (a quoted value, a CSV cell or header)."""
     try:
         float(text)
     except ValueError:

@@ -28,7 +28,7 @@ from .api import load, resolve
 from .errors import ConfigError, Issue, shorten
 from .io import SourceMap, read_text, read_yaml
 from .limits import run_work
-from .messages import close_matches, pydantic_issues
+from .messages import close_matches, did_you_mean, is_number, pydantic_issues
 from .schema import Id, NonNegative, Positive, Transmission, require_radii
 
 # a number: YAML's `true` is not 1.0 and a quoted "2.5" is a text; an int is a fine float
@@ -258,12 +258,7 @@ def parse_scenario(data: Any, smap: SourceMap) -> tuple[Scenario, Transmission]:
 
     def ref_body(name: str, path) -> None:
         if name not in bodies:
-            close = close_matches(name, bodies)
-            errors.append(
-                smap.issue(
-                    f"unknown body '{name}'", path, f"did you mean {close}?" if close else None
-                )
-            )
+            errors.append(smap.issue(f"unknown body '{name}'", path, did_you_mean(name, bodies)))
 
     def ref_element(name: str, path) -> None:
         if name not in elements:
@@ -286,12 +281,11 @@ def parse_scenario(data: Any, smap: SourceMap) -> tuple[Scenario, Transmission]:
     mesh_ids = _mesh_ids(t)
     for name in sc.backlash:
         if name != "default" and name not in mesh_ids:
-            close = close_matches(name, mesh_ids)
             errors.append(
                 smap.issue(
                     f"unknown mesh '{name}'",
                     ("backlash", name),
-                    (f"did you mean {close}? " if close else "") + "mesh ids are <set>.<mesh>",
+                    did_you_mean(name, mesh_ids, "mesh ids are <set>.<mesh>"),
                 )
             )
     last = -math.inf
@@ -387,7 +381,7 @@ def _load_table(spec: TableTorque, here: Path, smap: SourceMap, path) -> list[Is
         for n, r in enumerate(csv.reader(text.splitlines()), 1)
         if r and r[0].strip() and not r[0].lstrip().startswith("#")
     ]
-    if rows and not _is_number(rows[0][1][0]):
+    if rows and not is_number(rows[0][1][0]):
         rows = rows[1:]  # a header
     times, values = [], []
     for n, row in rows:
@@ -397,7 +391,7 @@ def _load_table(spec: TableTorque, here: Path, smap: SourceMap, path) -> list[Is
         for k, cell in enumerate(cells[:2]):
             column = len(",".join(row[:k])) + (1 if k else 0) + 1
             what = ("time [s]", "torque [N·m]")[k]
-            if not _is_number(cell):
+            if not is_number(cell):
                 return [_table_issue(file, n, column, f"{shorten(repr(cell))} is not a {what}")]
             if not math.isfinite(float(cell)):
                 return [_table_issue(file, n, column, f"{what} {cell!r} is not finite")]
@@ -415,14 +409,6 @@ def _table_issue(file: Path, line: int, column: int, message: str) -> Issue:
     return Issue(
         message, (), str(file), line, column, "columns: time [s], torque [N·m]; finite numbers"
     )
-
-
-def _is_number(text: str) -> bool:
-    try:
-        float(text)
-    except ValueError:
-        return False
-    return True
 
 
 def load_scenario(path: str | Path) -> tuple[Scenario, Transmission]:
