@@ -33,6 +33,9 @@ EXIT_OK, EXIT_INTERNAL, EXIT_INPUT = 0, 1, 2
 class _UsageError(Exception):
     """A bad command-line argument (argparse's own errors exit 2 as well)."""
 
+    def __init__(self, message: str, hint: str | None = None):
+        super().__init__(message + (f"\n    hint: {hint}" if hint else ""))
+
 
 def _emit_json(obj: object) -> None:
     json.dump(obj, sys.stdout, indent=2, allow_nan=False)
@@ -57,7 +60,7 @@ def _model_graph(t, planets: str = "lumped", radii: bool = False):
     if planets == "individual":
         too_much = too_many_coordinates(t)
         if too_much is not None:
-            raise _UsageError(f"{too_much.message}\n    hint: {too_much.hint}")
+            raise _UsageError(too_much.message, too_much.hint)
     return build_graph(t, planets=planets)
 
 
@@ -164,20 +167,20 @@ def _parse_state(text: str) -> list[str]:
 
 def cmd_modes(args: argparse.Namespace) -> int:
     from . import report
-    from .kinematics import MAX_ENUMERATED_ELEMENTS, analyse_all, gear_table
+    from .kinematics import MAX_ENUMERATED_ELEMENTS, analyse_all, gear_table, state_count
 
     t = load(args.source)
     _print_warnings(t)
     check_outputs([args.csv], [t.source])
-    g = build_graph(t)
     only = [_parse_state(s) for s in args.state] if args.state else None
     if only is None and len(t.elements) > MAX_ENUMERATED_ELEMENTS:
         raise _UsageError(
-            f"{t.source} has {len(t.elements)} shift elements: {2 ** len(t.elements)} clutch "
+            f"{t.source} has {len(t.elements)} shift elements: {state_count(t)} clutch "
             f"states, more than the full enumeration handles ({MAX_ENUMERATED_ELEMENTS} "
-            "elements)\n    hint: analyse the states you mean with --state, e.g. "
-            f"--state {','.join(t.element_ids[:2])}"
+            "elements)",
+            f"analyse the states you mean with --state, e.g. --state {','.join(t.element_ids[:2])}",
         )
+    g = build_graph(t)
     results = analyse_all(g, only)
     table = gear_table(results)
     shown = results if (args.all or only is not None) else [r for r in results if r.is_drive]
@@ -369,7 +372,7 @@ def cmd_campbell(args: argparse.Namespace) -> int:
     require_radii(t)
     too_much = too_many_harmonics(args.harmonics)
     if too_much is not None:
-        raise _UsageError(f"{too_much.message}\n    hint: {too_much.hint}")
+        raise _UsageError(too_much.message, too_much.hint)
     g = build_graph(t)
     lo_hi = _speed_range(args.speed)
     full = assemble(g)
