@@ -337,21 +337,21 @@ def _state_warnings(sc: Scenario, t: Transmission, smap: SourceMap) -> list[Issu
     from .graph import build_graph
     from .kinematics import analyse_state, rigid_model
 
-    engaged = set(sc.initial_engaged)
-    marks = [(("initial_engaged",), frozenset(engaged), "starts")]
-    for i, ev in enumerate(sc.schedule):
-        engaged = (engaged | set(ev.engage)) - set(ev.release)
-        marks.append((("schedule", i), frozenset(engaged), "ends"))
-    chosen = [marks[0]] + ([marks[-1]] if len(marks) > 1 else [])
     if not sc.torques and not sc.initial_speeds:
-        return []
+        return []  # nothing moves
+    engaged = set(sc.initial_engaged)
+    chosen = [(("initial_engaged",), sorted(engaged), "starts")]
+    if sc.schedule:
+        for ev in sc.schedule:
+            engaged = (engaged | set(ev.engage)) - set(ev.release)
+        chosen.append((("schedule", len(sc.schedule) - 1), sorted(engaged), "ends"))
     rm = rigid_model(build_graph(t))
     out = []
     for path, state, when in chosen:
-        r = analyse_state(rm, sorted(state))
+        r = analyse_state(rm, state)
         if r.is_drive:
             continue
-        names = ", ".join(sorted(state)) or "no element"
+        names = ", ".join(state) or "no element"
         out.append(
             smap.issue(
                 f"the run {when} with {names} engaged: a {r.kind} state, not a gear",
