@@ -249,20 +249,13 @@ def load_yaml(text: str, file: str = "<input>") -> tuple[Any, SourceMap]:
             raise ConfigError([Issue("the file is empty", (), file, 1, 1, "see docs/yaml.md")])
         big = _first_too_large(node)
         if big is not None:
-            line, col = _pos(big.start_mark)
-            raise ConfigError(
-                [
-                    Issue(
-                        f"this collection expands, through aliases, to more than {MAX_VALUES} "
-                        "values",
-                        (),
-                        file,
-                        line,
-                        col,
-                        "aliases (`*name`) to anchors that hold further aliases multiply the "
-                        "data; write the values out or nest fewer aliases",
-                    )
-                ]
+            raise _located(
+                f"this collection expands, through aliases, to more than {MAX_VALUES} values",
+                big,
+                (),
+                smap,
+                "aliases (`*name`) to anchors that hold further aliases multiply the "
+                "data; write the values out or nest fewer aliases",
             )
         data = _construct(node, (), smap, loader)
     except _TooDeep as exc:
