@@ -291,7 +291,8 @@ def test_two_dof_stiffness_proportional_damping(tmp_path, capsys, m1, m2):
 def test_minimal_set_accuracy_at_1e_30_and_1e30_against_mpmath():
     """The minimal set with its planets at 1e-30 and its carrier at 1e30: frequencies against
     140-digit eigenvalues of M^-½·K·M^-½ formed from the same double-precision K and M."""
-    mp = pytest.importorskip("mpmath")
+    import mpmath as mp
+
     given = dict(Is=9.614e-5, Ip=1.0e-30, Ic=1.0e30)
     t = pt.loads(minimal_yaml(**given))
     g = pt.build_graph(t)
@@ -334,7 +335,8 @@ def test_random_inertias_1e_30_to_1e30_give_the_rigid_count_and_finite_frequenci
 
 def test_random_inertias_frequencies_against_mpmath():
     """Relative accuracy for every elastic frequency, whatever the inertia spread (60 cases)."""
-    mp = pytest.importorskip("mpmath")
+    import mpmath as mp
+
     rng = np.random.default_rng(7)
     worst = 0.0
     for _ in range(60):
