@@ -26,9 +26,9 @@ from pathlib import Path
 from _timing import baseline, report
 
 import plantrain as pt
-from plantrain import report as text_report
-from plantrain.graph import edges_of
-from plantrain.kinematics import analyse_all, analyse_state, gear_table, rigid_model
+from plantrain.analysis.kinematics import analyse_all, analyse_state, gear_table, rigid_model
+from plantrain.output import report as text_report
+from plantrain.structure.graph import edges_of
 
 ROOT = Path(__file__).resolve().parents[1]
 

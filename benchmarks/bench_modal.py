@@ -8,8 +8,8 @@ from __future__ import annotations
 from _timing import baseline, median_time, report
 
 import plantrain as pt
-from plantrain.kinematics import analyse_all, gear_table
-from plantrain.modal import modes
+from plantrain.analysis.kinematics import analyse_all, gear_table
+from plantrain.analysis.modal import modes
 
 
 def main() -> None:

@@ -12,7 +12,7 @@ from pathlib import Path
 from _timing import baseline, median_time, report
 
 import plantrain as pt
-from plantrain.kinematics import analyse_all, gear_table
+from plantrain.analysis.kinematics import analyse_all, gear_table
 
 ROOT = Path(__file__).resolve().parents[1]
 

@@ -1,5 +1,5 @@
 """The paper's Section IV run (configs/paper_section4.yaml) through plantrain, checked against
-the independent solve_ivp integrator (plantrain.reference):
+the independent solve_ivp integrator (plantrain.dynamics.reference):
 
 (a) the full 25 s run: wall time (median of 5 after a warm-up that loads numba), steps,
     contact changes, events;
@@ -31,9 +31,9 @@ from pathlib import Path
 import numpy as np
 from _timing import baseline, median_time, report
 
-from plantrain.reference import State, reference_solve, state_from_result
-from plantrain.scenario import SineTorque, load_scenario
-from plantrain.simulate import _Run, build_model, simulate
+from plantrain.config.scenario import SineTorque, load_scenario
+from plantrain.dynamics.reference import State, reference_solve, state_from_result
+from plantrain.dynamics.simulate import _Run, build_model, simulate
 
 ROOT = Path(__file__).resolve().parents[1]
 CHECK_SPAN = (0.0, 3.0)  # (b): the reference from rest over this stretch

@@ -7,12 +7,12 @@ sys = pt.reduced_system(g, ["C_ru1", "C_ro1"])
 sys.M, sys.C, sys.K, sys.coordinates, sys.T
 """
 
-from .api import load, loads
-from .assembly import FullSystem, ReducedSystem, assemble, reduce, reduced_system
+from .config.loading import load, loads
+from .config.schema import Transmission
 from .errors import ConfigError, PlantrainError, SolverError, TopologyError
-from .graph import build_graph
-from .schema import Transmission
-from .topology import Topology, merge, states
+from .structure.assembly import FullSystem, ReducedSystem, assemble, reduce, reduced_system
+from .structure.graph import build_graph
+from .structure.topology import Topology, merge, states
 
 __version__ = "0.1.0"
 

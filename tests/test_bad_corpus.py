@@ -24,7 +24,7 @@ from pathlib import Path
 import pytest
 import yaml
 
-from plantrain.cli import main
+from plantrain.output.cli import main
 
 DATA = Path(__file__).parent / "data"
 BAD = DATA / "bad"

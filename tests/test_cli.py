@@ -119,7 +119,7 @@ def test_simulate_bad_scenario_exits_2_with_the_line(tmp_path):
 
 
 def test_modal_of_a_state_that_is_not_a_gear_warns_and_still_reports(capsys):
-    from plantrain.cli import main
+    from plantrain.output.cli import main
 
     assert main(["modal", "ev-mst", "--engage", "C_ru1", "--json"]) == 0
     out, err = capsys.readouterr()

@@ -5,8 +5,8 @@ from pathlib import Path
 import pytest
 
 import plantrain as pt
-from plantrain import presets
-from plantrain.scenario import load_scenario
+from plantrain.config import presets
+from plantrain.config.scenario import load_scenario
 
 ROOT = Path(__file__).resolve().parents[1]
 

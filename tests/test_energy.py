@@ -27,11 +27,11 @@ import pytest
 import yaml
 from scipy.integrate import solve_ivp
 
-from plantrain import _kernel
-from plantrain.cli import main
+from plantrain.config.scenario import load_scenario
+from plantrain.dynamics import kernel as _kernel
+from plantrain.dynamics.simulate import simulate
 from plantrain.errors import ModelError
-from plantrain.scenario import load_scenario
-from plantrain.simulate import simulate
+from plantrain.output.cli import main
 
 ROOT = Path(__file__).resolve().parents[1]
 I1, I2 = 0.02, 0.05
@@ -375,7 +375,8 @@ def refuse(self):
 
 caching._CacheLocator.ensure_cache_path = refuse
 import numpy as np
-from plantrain import _kernel, linalg
+from plantrain.dynamics import kernel as _kernel
+from plantrain.dynamics import expm as linalg
 pattern = np.array([1, -1, 0], dtype=np.int64)
 print(_kernel._code(pattern))
 print(linalg.expm_minus_identity(np.zeros((2, 2)))[0, 0])

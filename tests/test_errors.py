@@ -17,7 +17,7 @@ from pathlib import Path
 import pytest
 
 import plantrain as pt
-from plantrain import presets
+from plantrain.config import presets
 
 DATA = Path(__file__).parent / "data"
 BAD = DATA / "bad"

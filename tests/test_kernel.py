@@ -1,4 +1,4 @@
-"""The compiled loop (plantrain._kernel.run) on a one-body oscillator whose swing just
+"""The compiled loop (plantrain.dynamics.kernel.run) on a one-body oscillator whose swing just
 grazes its backlash band edge: amplitude b·(1 + ε), ε = 1e-10 … 1e-8.
 
 A touch that shallow is over within the finest step. The loop halves a step that shows one
@@ -12,7 +12,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from plantrain import _kernel
+from plantrain.dynamics import kernel as _kernel
 
 
 def _graze(eps: float, phase: float) -> tuple[int, np.ndarray]:

@@ -1,4 +1,4 @@
-"""The rigid view (plantrain.kinematics) against Willis equations written out by hand.
+"""The rigid view (plantrain.analysis.kinematics) against Willis equations written out by hand.
 
 Every expected value here comes from the test itself: the Willis equation of each set typed
 below, tooth counts and radii typed from the YAML files (configs/zf_8hp70.yaml,
@@ -32,7 +32,7 @@ import numpy as np
 import pytest
 
 import plantrain as pt
-from plantrain.kinematics import analyse_all, analyse_state, gear_table, rigid_model
+from plantrain.analysis.kinematics import analyse_all, analyse_state, gear_table, rigid_model
 
 # --------------------------------------------------------------------------- helpers
 

@@ -25,7 +25,7 @@ from pathlib import Path
 import pytest
 
 import plantrain as pt
-from plantrain.kinematics import (
+from plantrain.analysis.kinematics import (
     MAX_ENUMERATED_ELEMENTS,
     analyse_all,
     analyse_state,

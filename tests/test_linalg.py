@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 import scipy.linalg
 
-from plantrain.linalg import expm, expm_minus_identity
+from plantrain.dynamics.expm import expm, expm_minus_identity
 
 
 @pytest.mark.parametrize("scale", [0.0, 1e-3, 1.0, 30.0, 300.0])

@@ -1,4 +1,4 @@
-"""Modal analysis (plantrain.modal, plantrain.campbell) against references made here.
+"""Modal analysis (plantrain.analysis.modal, plantrain.analysis.campbell) against references made here.
 
 Every expected value comes from outside plantrain's code: the paper's Section III.D numbers
 and the README's consistent-model values, closed forms (two-inertia shaft, Kahraman's planet
@@ -23,14 +23,14 @@ import scipy.linalg
 import yaml
 
 import plantrain as pt
-from plantrain.campbell import crossings, mesh_orders, teeth_from_radius
-from plantrain.graph import edges_of
-from plantrain.kinematics import analyse_state, rigid_model
-from plantrain.modal import mac, modes
+from plantrain.analysis.campbell import crossings, mesh_orders, teeth_from_radius
+from plantrain.analysis.kinematics import analyse_state, rigid_model
+from plantrain.analysis.modal import mac, modes
+from plantrain.structure.graph import edges_of
 
 ROOT = Path(__file__).resolve().parents[1]
 SECTION3D = ROOT / "configs" / "paper_section3d.yaml"
-EV_MST = ROOT / "plantrain" / "presets" / "ev-mst.yaml"
+EV_MST = ROOT / "plantrain" / "config" / "presets" / "ev-mst.yaml"
 
 
 # --------------------------------------------------------------------------- helpers

@@ -17,11 +17,11 @@ import scipy.linalg
 import yaml
 
 import plantrain as pt
-import plantrain.linalg as la
-import plantrain.modal as pm
-from plantrain import presets
-from plantrain.cli import main
-from plantrain.linalg import generalized_modes, psd_factor
+import plantrain.analysis.linalg as la
+import plantrain.analysis.modal as pm
+from plantrain.analysis.linalg import generalized_modes, psd_factor
+from plantrain.config import presets
+from plantrain.output.cli import main
 
 # minimal.yaml's set: radii and meshes; three lumped planets
 RS, RP, RR, N = 0.02, 0.015, 0.05, 3

@@ -11,10 +11,10 @@ from pathlib import Path
 
 import pytest
 
-from plantrain import report
-from plantrain.cli import main
 from plantrain.errors import OutputError
-from plantrain.outputs import check_outputs, replacing
+from plantrain.output import report
+from plantrain.output.cli import main
+from plantrain.output.files import check_outputs, replacing
 
 DATA = Path(__file__).parent / "data"
 
@@ -71,7 +71,7 @@ def test_an_input_reached_through_a_link_is_still_refused(tmp_path: Path):
 
 def test_simulate_refusal_happens_before_the_run(tmp_path: Path, capsys, monkeypatch):
     """The guard runs before the simulation: a refused output costs no computing."""
-    import plantrain.simulate as sim
+    import plantrain.dynamics.simulate as sim
 
     def never(*args, **kwargs):
         raise AssertionError("the run started")

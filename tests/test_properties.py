@@ -4,7 +4,7 @@ A strategy builds random but valid transmissions: one to four planetary sets (si
 and then double-pinion) with random tooth counts that fit (ring = sun + 2·planet), joined to
 the sets before them by a permanent link, a shaft or a shared member, with extra links, random
 clutches between members, brakes holding members, and input and output on two members (or on
-shafts springing from them). Each is written as YAML and read with ``plantrain.api.loads``.
+shafts springing from them). Each is written as YAML and read with ``plantrain.config.loading.loads``.
 
 The expected rigid view is computed here, not by plantrain: the unknowns are the speeds of
 every body (planets too), the equations are written from the generated description alone,
@@ -52,15 +52,15 @@ import yaml
 from hypothesis import HealthCheck, Phase, given, note, settings
 from hypothesis import strategies as st
 
-from plantrain.api import loads
-from plantrain.assembly import assemble, reduce
-from plantrain.cli import main as cli_main
-from plantrain.graph import build_graph
-from plantrain.kinematics import analyse_all
-from plantrain.modal import modes
-from plantrain.scenario import load_scenario
-from plantrain.simulate import simulate
-from plantrain.topology import merge
+from plantrain.analysis.kinematics import analyse_all
+from plantrain.analysis.modal import modes
+from plantrain.config.loading import loads
+from plantrain.config.scenario import load_scenario
+from plantrain.dynamics.simulate import simulate
+from plantrain.output.cli import main as cli_main
+from plantrain.structure.assembly import assemble, reduce
+from plantrain.structure.graph import build_graph
+from plantrain.structure.topology import merge
 
 GROUND = "ground"
 _SCALE = float(os.environ.get("PLANTRAIN_PROPERTY_SCALE", "1"))

@@ -1,5 +1,5 @@
 """plantrain's fast integrator against the independent solve_ivp integrator
-(plantrain.reference) on the paper's Section IV case.
+(plantrain.dynamics.reference) on the paper's Section IV case.
 
 Two windows, each started from plantrain's own exact state (the scenario copy gets an empty
 schedule entry at the window start, so the run stops on it and its sample there is a state,
@@ -24,9 +24,9 @@ import numpy as np
 import pytest
 import yaml
 
-from plantrain.reference import reference_solve, state_from_result
-from plantrain.scenario import load_scenario
-from plantrain.simulate import simulate
+from plantrain.config.scenario import load_scenario
+from plantrain.dynamics.reference import reference_solve, state_from_result
+from plantrain.dynamics.simulate import simulate
 
 ROOT = Path(__file__).resolve().parents[1]
 WINDOWS = {"reversal": (1.15, 1.5), "shift": (12.4, 12.9)}

@@ -12,12 +12,12 @@ from pathlib import Path
 import pytest
 
 import plantrain as pt
-from plantrain import presets
-from plantrain.api import loads
-from plantrain.graph import build_graph
-from plantrain.io import load_yaml
-from plantrain.scenario import parse_scenario
-from plantrain.schema import Transmission
+from plantrain.config import presets
+from plantrain.config.io import load_yaml
+from plantrain.config.loading import loads
+from plantrain.config.scenario import parse_scenario
+from plantrain.config.schema import Transmission
+from plantrain.structure.graph import build_graph
 
 DATA = Path(__file__).parent / "data"
 ROOT = Path(__file__).resolve().parents[1]

@@ -1,4 +1,4 @@
-"""The time simulation (plantrain.simulate) against closed forms written out in the tests.
+"""The time simulation (plantrain.dynamics.simulate) against closed forms written out in the tests.
 
 Every expected value is derived here, not by plantrain's formulas:
 
@@ -34,8 +34,8 @@ import pytest
 import yaml
 
 from plantrain import ConfigError
-from plantrain.scenario import load_scenario
-from plantrain.simulate import simulate
+from plantrain.config.scenario import load_scenario
+from plantrain.dynamics.simulate import simulate
 
 ROOT = Path(__file__).resolve().parents[1]
 

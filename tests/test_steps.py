@@ -1,4 +1,4 @@
-"""The step matrices of the time simulation (plantrain.simulate.System.levels).
+"""The step matrices of the time simulation (plantrain.dynamics.simulate.System.levels).
 
 The angles of a run reach hundreds of radians while the mesh deflections that decide
 contact are 10⁻⁷ rad, so the matrices must move a rigid rotation without deflecting the
@@ -14,9 +14,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from plantrain.linalg import expm, null_space
-from plantrain.scenario import load_scenario
-from plantrain.simulate import Mode, System, build_model
+from plantrain.analysis.linalg import null_space
+from plantrain.config.scenario import load_scenario
+from plantrain.dynamics.expm import expm
+from plantrain.dynamics.simulate import Mode, System, build_model
 
 ROOT = Path(__file__).resolve().parents[1]
 LEVELS = 12

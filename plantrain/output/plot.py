@@ -13,9 +13,9 @@ from pathlib import Path
 
 import networkx as nx
 
-from .graph import coordinates_of, edges_of
-from .schema import GROUND
-from .topology import merge
+from ..config.schema import GROUND
+from ..structure.graph import coordinates_of, edges_of
+from ..structure.topology import merge
 
 _Y = {
     "ring": 3.0,

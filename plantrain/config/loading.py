@@ -6,8 +6,8 @@ import difflib
 from pathlib import Path
 from typing import Any
 
+from ..errors import ConfigError, Issue
 from . import presets
-from .errors import ConfigError, Issue
 from .io import SourceMap, load_yaml, read_yaml
 from .schema import Transmission, parse_transmission
 

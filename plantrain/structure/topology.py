@@ -16,9 +16,9 @@ from functools import cached_property
 import networkx as nx
 import numpy as np
 
-from .errors import TopologyError
+from ..config.schema import GROUND
+from ..errors import TopologyError
 from .graph import coordinates_of, edges_of
-from .schema import GROUND
 
 
 class _UnionFind:

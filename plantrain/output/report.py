@@ -6,7 +6,7 @@ import csv
 from fractions import Fraction
 from pathlib import Path
 
-from .kinematics import Gear, GearTable, StateResult
+from ..analysis.kinematics import Gear, GearTable, StateResult
 
 
 def _frac(x: Fraction | None) -> str | None:

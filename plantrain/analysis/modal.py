@@ -1,7 +1,7 @@
 """Natural frequencies and mode shapes of a clutch state.
 
 M is diagonal and positive, so K·φ = ω²·M·φ is the SVD of the spring factor scaled by M^-½
-(:func:`plantrain.linalg.definite_modes`): a symmetric-definite problem solved to relative
+(:func:`plantrain.analysis.linalg.definite_modes`): a symmetric-definite problem solved to relative
 accuracy for inertias of any spread, M never inverted in a product that could lose digits.
 The rigid-body modes (as many as the state's kinematic degrees of freedom, the null space of
 the mesh and shaft rows) are counted, not listed. Damped modes solve (λ²M + λC + K)φ = 0 in
@@ -19,8 +19,8 @@ import numpy as np
 import scipy.linalg
 from scipy.optimize import linear_sum_assignment
 
-from .assembly import FullSystem, ReducedSystem
-from .errors import ModelError, SolverError
+from ..errors import ModelError, SolverError
+from ..structure.assembly import FullSystem, ReducedSystem
 from .linalg import definite_modes, generalized_modes, null_space, rank
 
 
@@ -88,7 +88,7 @@ def modes(full: FullSystem, system: ReducedSystem, damped: bool = True) -> Modes
     """Undamped (and damped) modes of a reduced system.
 
     The stiffness is factored as its spring rows, √k·(R or D)·T, whenever system.K is the one
-    those rows assemble (always, from :func:`plantrain.assembly.reduce`); a K set by hand is
+    those rows assemble (always, from :func:`plantrain.structure.assembly.reduce`); a K set by hand is
     factored by pivoted Cholesky instead.
     """
     M, K, C = system.M, system.K, system.C

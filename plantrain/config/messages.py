@@ -16,7 +16,7 @@ from pydantic import (
     ValidationError,
 )
 
-from .errors import Issue, shorten
+from ..errors import Issue, shorten
 from .io import SourceMap
 from .schema import Transmission
 

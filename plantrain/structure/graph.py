@@ -13,7 +13,7 @@ from typing import Literal
 
 import networkx as nx
 
-from .schema import GROUND, GearPair, Mesh, PlanetarySet, Transmission, user_error
+from ..config.schema import GROUND, GearPair, Mesh, PlanetarySet, Transmission, user_error
 
 PlanetModel = Literal["lumped", "individual"]
 

@@ -1,16 +1,16 @@
 """Cross-reference and physical checks of a parsed transmission: what is refused (unknown ids,
 impossible geometry, shared planets that cannot be, duplicates) and, through
-:mod:`plantrain.oddities`, what is only warned. ``docs/yaml.md`` lists every check."""
+:mod:`plantrain.config.diagnostics`, what is only warned. ``docs/yaml.md`` lists every check."""
 
 from __future__ import annotations
 
 import math
 from typing import Any
 
-from .errors import Issue, shorten
+from ..errors import Issue, shorten
+from .diagnostics import oddities, ring_fit
 from .io import SourceMap
 from .messages import close_matches, did_you_mean
-from .oddities import oddities, ring_fit
 from .schema import (
     GROUND,
     TEETH_MAX,

@@ -1,6 +1,6 @@
 """A second, independent integrator of the time-simulation model, with scipy's ``solve_ivp``.
 
-It solves the model of :mod:`plantrain.simulate` (same matrices, from ``build_model``),
+It solves the model of :mod:`plantrain.dynamics.simulate` (same matrices, from ``build_model``),
 
     M θ̈ + C_lin θ̇ + K_lin θ + Rbᵀ F_b(θ, θ̇) = τ_src(t) + τ_friction,
 
@@ -34,10 +34,10 @@ from functools import partial
 import numpy as np
 from scipy.integrate import solve_ivp
 
-from .graph import edges_of
-from .kinematics import analyse_state, rigid_model
-from .scenario import ConstantTorque, Scenario, SineTorque, VehicleLoad
-from .schema import Transmission
+from ..analysis.kinematics import analyse_state, rigid_model
+from ..config.scenario import ConstantTorque, Scenario, SineTorque, VehicleLoad
+from ..config.schema import Transmission
+from ..structure.graph import edges_of
 from .simulate import Model, SimulationResult, build_model
 
 _JAC_METHODS = ("Radau", "BDF", "LSODA")

@@ -17,15 +17,15 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from . import presets
-from .api import load
-from .assembly import assemble, reduce
-from .errors import ConfigError, ModelError, OutputError, PlantrainError, TopologyError
-from .graph import build_graph, edges_of
-from .limits import too_many_coordinates, too_many_harmonics
-from .outputs import check_outputs, replacing
-from .schema import require_radii
-from .topology import merge
+from ..config import presets
+from ..config.limits import too_many_coordinates, too_many_harmonics
+from ..config.loading import load
+from ..config.schema import require_radii
+from ..errors import ConfigError, ModelError, OutputError, PlantrainError, TopologyError
+from ..structure.assembly import assemble, reduce
+from ..structure.graph import build_graph, edges_of
+from ..structure.topology import merge
+from .files import check_outputs, replacing
 
 EXIT_OK, EXIT_INTERNAL, EXIT_INPUT = 0, 1, 2
 
@@ -75,10 +75,10 @@ def cmd_presets(args: argparse.Namespace) -> int:
 
 
 def cmd_validate(args: argparse.Namespace) -> int:
-    from .api import is_scenario, resolve
-    from .io import read_yaml
-    from .scenario import parse_scenario
-    from .schema import parse_transmission
+    from ..config.io import read_yaml
+    from ..config.loading import is_scenario, resolve
+    from ..config.scenario import parse_scenario
+    from ..config.schema import parse_transmission
 
     data, smap = read_yaml(resolve(args.source))
     if is_scenario(data):
@@ -166,8 +166,8 @@ def _parse_state(text: str) -> list[str]:
 
 
 def cmd_modes(args: argparse.Namespace) -> int:
+    from ..analysis.kinematics import MAX_ENUMERATED_ELEMENTS, analyse_all, gear_table, state_count
     from . import report
-    from .kinematics import MAX_ENUMERATED_ELEMENTS, analyse_all, gear_table, state_count
 
     t = load(args.source)
     _print_warnings(t)
@@ -277,8 +277,8 @@ def _modes_text(m, top: int = 3) -> str:
 
 
 def cmd_modal(args: argparse.Namespace) -> int:
-    from .kinematics import analyse_all, analyse_state, rigid_model
-    from .modal import mac, modes
+    from ..analysis.kinematics import analyse_all, analyse_state, rigid_model
+    from ..analysis.modal import mac, modes
 
     t = load(args.source)
     _print_warnings(t)
@@ -288,7 +288,7 @@ def cmd_modal(args: argparse.Namespace) -> int:
     if args.all_gears:
         if args.engage:
             raise _UsageError("give either --engage or --all-gears, not both")
-        from .kinematics import gear_table
+        from ..analysis.kinematics import gear_table
 
         table = gear_table(analyse_all(build_graph(t)))
         states = [(gear.name, s) for gear in (*table.forward, *table.reverse) for s in gear.states]
@@ -362,9 +362,9 @@ def _speed_range(text: str) -> tuple[float, float]:
 
 
 def cmd_campbell(args: argparse.Namespace) -> int:
-    from .campbell import crossings, mesh_orders, plot_campbell
-    from .kinematics import analyse_all, analyse_state, gear_table, rigid_model
-    from .modal import modes
+    from ..analysis.campbell import crossings, mesh_orders, plot_campbell
+    from ..analysis.kinematics import analyse_all, analyse_state, gear_table, rigid_model
+    from ..analysis.modal import modes
 
     t = load(args.source)
     _print_warnings(t)
@@ -459,8 +459,8 @@ def cmd_campbell(args: argparse.Namespace) -> int:
 
 
 def cmd_simulate(args: argparse.Namespace) -> int:
-    from .scenario import load_scenario
-    from .simulate import simulate
+    from ..config.scenario import load_scenario
+    from ..dynamics.simulate import simulate
 
     sc, t = load_scenario(args.scenario)
     _print_warnings(t, sc)

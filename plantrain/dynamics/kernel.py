@@ -18,7 +18,7 @@ from __future__ import annotations
 import numpy as np
 
 from ._jit import njit
-from .linalg import expm_minus_identity
+from .expm import expm_minus_identity
 
 
 @njit(cache=True)

@@ -31,11 +31,11 @@ import numpy as np
 import scipy.sparse
 import scipy.sparse.linalg
 
-from .assembly import incidence_matrix, mesh_row
-from .graph import MeshEdge, coordinates_of, edges_of
+from ..config.schema import GROUND, Transmission
+from ..structure.assembly import incidence_matrix, mesh_row
+from ..structure.graph import MeshEdge, coordinates_of, edges_of
+from ..structure.topology import _check_engaged, element_ids, merge, states
 from .linalg import null_space
-from .schema import GROUND, Transmission
-from .topology import _check_engaged, element_ids, merge, states
 
 Kind = Literal["drive", "neutral", "tie-up", "output-held"]
 _TOL = 1e-9

@@ -14,7 +14,7 @@ from typing import Any
 
 import yaml
 
-from .errors import ConfigError, Issue, shorten
+from ..errors import ConfigError, Issue, shorten
 
 Path_ = tuple[str | int, ...]
 

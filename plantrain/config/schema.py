@@ -2,8 +2,8 @@
 
 SI units everywhere: inertia kg·m², radius and backlash m, mesh stiffness N/m, mesh
 damping N·s/m, shaft stiffness N·m/rad, shaft damping N·m·s/rad. ``docs/yaml.md`` is the
-reference for every field; :mod:`plantrain.checks` and :mod:`plantrain.oddities` hold what
-is refused and warned beyond the field types, :mod:`plantrain.messages` how pydantic's
+reference for every field; :mod:`plantrain.config.checks` and :mod:`plantrain.config.diagnostics` hold what
+is refused and warned beyond the field types, :mod:`plantrain.config.messages` how pydantic's
 errors are worded.
 """
 
@@ -23,7 +23,7 @@ from pydantic import (
     model_validator,
 )
 
-from .errors import ConfigError, Issue
+from ..errors import ConfigError, Issue
 from .io import SourceMap
 
 GROUND = "ground"

@@ -24,10 +24,10 @@ from pydantic import (
     model_validator,
 )
 
-from .api import load, resolve
-from .errors import ConfigError, Issue, shorten
+from ..errors import ConfigError, Issue, shorten
 from .io import SourceMap, read_text, read_yaml
 from .limits import run_work
+from .loading import load, resolve
 from .messages import close_matches, did_you_mean, is_number, pydantic_issues
 from .schema import Id, NonNegative, Positive, Transmission, require_radii
 
@@ -334,8 +334,8 @@ def parse_scenario(data: Any, smap: SourceMap) -> tuple[Scenario, Transmission]:
 def _state_warnings(sc: Scenario, t: Transmission, smap: SourceMap) -> list[Issue]:
     """The clutch states a run starts and ends in should be gears: a neutral start or end
     is usually a schedule that engages too little, a locked one a tie-up."""
-    from .graph import build_graph
-    from .kinematics import analyse_state, rigid_model
+    from ..analysis.kinematics import analyse_state, rigid_model
+    from ..structure.graph import build_graph
 
     if not sc.torques and not sc.initial_speeds:
         return []  # nothing moves

@@ -6,7 +6,7 @@ from __future__ import annotations
 
 import math
 
-from .errors import Issue, shorten
+from ..errors import Issue, shorten
 from .io import SourceMap
 from .schema import (
     GROUND,

@@ -17,9 +17,9 @@ from functools import cached_property
 import networkx as nx
 import numpy as np
 
-from .errors import TopologyError
+from ..config.schema import GROUND
+from ..errors import TopologyError
 from .graph import MeshEdge, coordinates_of, edges_of
-from .schema import GROUND
 from .topology import Topology, merge
 
 

@@ -24,14 +24,21 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from . import _kernel
-from .assembly import assemble
-from .errors import ModelError, SolverError
-from .graph import build_graph, coordinates_of, edges_of
-from .kinematics import analyse_state, rigid_model
-from .scenario import ConstantLoad, RampTorque, Scenario, StepTorque, VehicleLoad, ViscousLoad
-from .schema import GROUND, Transmission
-from .topology import merge
+from ..analysis.kinematics import analyse_state, rigid_model
+from ..config.scenario import (
+    ConstantLoad,
+    RampTorque,
+    Scenario,
+    StepTorque,
+    VehicleLoad,
+    ViscousLoad,
+)
+from ..config.schema import GROUND, Transmission
+from ..errors import ModelError, SolverError
+from ..structure.assembly import assemble
+from ..structure.graph import build_graph, coordinates_of, edges_of
+from ..structure.topology import merge
+from . import kernel as _kernel
 
 _MAX_CHUNK = 4000  # steps per compiled call: bounds memory and paces the progress bar
 _HINT = (

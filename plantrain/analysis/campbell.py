@@ -11,7 +11,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from .graph import MeshEdge
+from ..structure.graph import MeshEdge
 from .kinematics import StateResult
 
 
