@@ -8,16 +8,17 @@ from __future__ import annotations
 from _timing import baseline, median_time, report
 
 import plantrain as pt
+from plantrain import structure
 
 
 def main() -> None:
-    g = pt.build_graph(pt.load("ev-mst"))
-    state_list = list(pt.states(g))
+    g = structure.build_graph(pt.load("ev-mst").transmission)
+    state_list = list(structure.states(g))
 
     def all_states() -> None:
-        full = pt.assemble(g)
+        full = structure.assemble(g)
         for s in state_list:
-            pt.reduce(full, pt.merge(g, s))
+            structure.reduce(full, structure.merge(g, s))
 
     base = baseline()
     print(f"baseline (100 × eigh 16×16): {base * 1e3:.2f} ms")

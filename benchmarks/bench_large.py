@@ -26,6 +26,7 @@ from pathlib import Path
 from _timing import baseline, report
 
 import plantrain as pt
+from plantrain import structure
 from plantrain.analysis.kinematics import analyse_all, analyse_state, gear_table, rigid_model
 from plantrain.output import report as text_report
 from plantrain.structure.graph import edges_of
@@ -120,7 +121,7 @@ def chain_yaml(n_sets: int = 200, n_brakes: int = 10, radii: bool = False) -> st
 
 def chain_graph(n_sets: int = 200, n_brakes: int = 10, radii: bool = False):
     text = chain_yaml(n_sets, n_brakes, radii)
-    return pt.build_graph(pt.loads(text, f"chain-{n_sets}-{n_brakes}"))
+    return structure.build_graph(pt.loads(text, f"chain-{n_sets}-{n_brakes}").transmission)
 
 
 def hp8_graph(n_elements: int):
@@ -136,7 +137,7 @@ def hp8_graph(n_elements: int):
     more = "".join(f"  - {{id: Y{a}{b}, between: [{a}, {b}]}}\n" for a, b in clutches[:nc])
     text = text.replace("clutches:\n", "clutches:\n" + more)
     text += "".join(f"  - {{id: X{b}, body: {b}}}\n" for b in brakes[: min(k, len(brakes))])
-    return pt.build_graph(pt.loads(text, f"8hp70+{k}"))
+    return structure.build_graph(pt.loads(text, f"8hp70+{k}").transmission)
 
 
 def modes_run(g) -> float:
@@ -191,7 +192,7 @@ def main() -> None:
         return
     g = chain_graph(args.sets, args.brakes, args.radii)
     label = f"{args.sets} sets, {args.brakes} brakes"
-    all_states = list(pt.states(g))
+    all_states = list(structure.states(g))
     if args.sample is not None:
         sampled(g, all_states, args.sample, label)
         return

@@ -8,18 +8,19 @@ from __future__ import annotations
 from _timing import baseline, median_time, report
 
 import plantrain as pt
+from plantrain import structure
 from plantrain.analysis.kinematics import analyse_all, gear_table
 from plantrain.analysis.modal import modes
 
 
 def main() -> None:
-    g = pt.build_graph(pt.load("ev-mst"))
+    g = structure.build_graph(pt.load("ev-mst").transmission)
     drives = [s for gear in gear_table(analyse_all(g)).forward for s in gear.states]
 
     def all_gears(damped: bool) -> None:
-        full = pt.assemble(g)
+        full = structure.assemble(g)
         for s in drives:
-            modes(full, pt.reduce(full, pt.merge(g, s)), damped=damped)
+            modes(full, structure.reduce(full, structure.merge(g, s)), damped=damped)
 
     base = baseline()
     print(f"baseline (100 × eigh 16×16): {base * 1e3:.2f} ms")

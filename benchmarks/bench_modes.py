@@ -12,6 +12,7 @@ from pathlib import Path
 from _timing import baseline, median_time, report
 
 import plantrain as pt
+from plantrain import structure
 from plantrain.analysis.kinematics import analyse_all, gear_table
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -20,11 +21,11 @@ ROOT = Path(__file__).resolve().parents[1]
 def ten_element_graph():
     text = (ROOT / "configs" / "zf_8hp70.yaml").read_text()
     extra = "".join(f"  - {{id: X{b}, body: {b}}}\n" for b in ("c1", "c2", "c3", "s3", "c4"))
-    return pt.build_graph(pt.loads(text + extra, "8hp70+5 brakes"))
+    return structure.build_graph(pt.loads(text + extra, "8hp70+5 brakes").transmission)
 
 
 def main() -> None:
-    g_mst = pt.build_graph(pt.load("ev-mst"))
+    g_mst = structure.build_graph(pt.load("ev-mst").transmission)
     g_10 = ten_element_graph()
     base = baseline()
     print(f"baseline (100 × eigh 16×16): {base * 1e3:.2f} ms")

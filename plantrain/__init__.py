@@ -1,36 +1,59 @@
 """plantrain: a graph-based topology engine for planetary transmissions.
 
-import plantrain as pt
-t = pt.load("ev-mst")                       # a preset name or a YAML path
-g = pt.build_graph(t)
-sys = pt.reduced_system(g, ["C_ru1", "C_ro1"])
-sys.M, sys.C, sys.K, sys.coordinates, sys.T
+>>> import plantrain as pt
+>>> dt = pt.load("ev-mst")              # a preset name, a YAML path, or pt.loads(text)
+>>> [g.name for g in dt.gears().forward]
+['1', '2', '3', '4', '5', '6', '7']
+>>> st = dt.gear(1)                     # or dt.state(["C_co", "C_ru1"])
+>>> st.engaged, st.kind, round(st.ratio, 4), st.M.shape
+(('C_co', 'C_ru1'), 'drive', 3.9958, (14, 14))
+>>> [round(f) for f in st.modes().frequencies_hz[:3]]
+[369, 540, 1202]
+
+The layers underneath, in the order data flows: :mod:`plantrain.config` (files, schema,
+checks), :mod:`plantrain.structure` (graph, merged topologies, matrices),
+:mod:`plantrain.analysis` (kinematics, gear table, modes, Campbell), :mod:`plantrain.dynamics`
+(shift simulation), :mod:`plantrain.output` (reports, plots, the command line).
 """
 
-from .config.loading import load, loads
-from .config.schema import Transmission
-from .errors import ConfigError, PlantrainError, SolverError, TopologyError
-from .structure.assembly import FullSystem, ReducedSystem, assemble, reduce, reduced_system
-from .structure.graph import build_graph
-from .structure.topology import Topology, merge, states
+from __future__ import annotations
+
+from pathlib import Path
+
+from .drivetrain import Campbell, Drivetrain, State
+from .errors import ConfigError, ModelError, OutputError, PlantrainError, SolverError, TopologyError
+from .scenario import Scenario, load_scenario, simulate
 
 __version__ = "0.1.0"
 
+
+def load(source: str | Path) -> Drivetrain:
+    """A validated drivetrain from a YAML path or a preset name."""
+    from .config.loading import load as read
+
+    return Drivetrain(read(source))
+
+
+def loads(text: str, name: str = "<string>") -> Drivetrain:
+    """A validated drivetrain from YAML text."""
+    from .config.loading import loads as read
+
+    return Drivetrain(read(text, name))
+
+
 __all__ = [
+    "Campbell",
     "ConfigError",
-    "FullSystem",
+    "Drivetrain",
+    "ModelError",
+    "OutputError",
     "PlantrainError",
-    "ReducedSystem",
+    "Scenario",
     "SolverError",
-    "Topology",
+    "State",
     "TopologyError",
-    "Transmission",
-    "assemble",
-    "build_graph",
     "load",
+    "load_scenario",
     "loads",
-    "merge",
-    "reduce",
-    "reduced_system",
-    "states",
+    "simulate",
 ]

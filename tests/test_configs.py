@@ -17,7 +17,7 @@ def test_config_loads_without_warnings(path):
         sc, t = load_scenario(path)  # a simulation scenario
         assert sc.notes, "every shipped scenario states the values it chose"
     else:
-        t = pt.load(path)
+        t = pt.load(path).transmission
         assert t.citation, "every shipped example names its source"
     assert t.warnings == []
 

@@ -195,7 +195,7 @@ def test_cli_validate_good_file():
 
 
 def test_good_file_loads_without_warnings():
-    t = pt.load(GOOD)
+    t = pt.load(GOOD).transmission
     assert t.warnings == []
     assert (t.input, t.output) == ("sun1", "carrier1")
     assert t.element_ids == ["B_ring"]
@@ -274,7 +274,7 @@ def test_ring_fit_warning(tmp_path):
     text = MINIMAL.replace(RADII, RADII.replace("ring: 0.05", "ring: 0.053"))
     path = tmp_path / "misfit.yaml"
     path.write_text(text, encoding="utf-8")
-    t = pt.load(path)  # loads: a warning, not an error
+    t = pt.load(path).transmission  # loads: a warning, not an error
     assert len(t.warnings) == 1
     w = t.warnings[0]
     for number in ("0.053", "0.02", "0.015", "0.05", "+6.0 %"):
@@ -292,4 +292,4 @@ def test_ring_fit_warning(tmp_path):
 
 def test_ring_within_tolerance_has_no_warning():
     text = MINIMAL.replace(RADII, RADII.replace("ring: 0.05", "ring: 0.0505"))  # +1 %
-    assert pt.loads(text).warnings == []
+    assert pt.loads(text).transmission.warnings == []

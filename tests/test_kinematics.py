@@ -32,6 +32,7 @@ import numpy as np
 import pytest
 
 import plantrain as pt
+from plantrain import structure
 from plantrain.analysis.kinematics import analyse_all, analyse_state, gear_table, rigid_model
 
 # --------------------------------------------------------------------------- helpers
@@ -132,19 +133,19 @@ SHAFT_SIGN = 1.0
 
 @pytest.fixture(scope="module")
 def ev():
-    g = pt.build_graph(pt.load("ev-mst"))
+    g = structure.build_graph(pt.load("ev-mst").transmission)
     return g, analyse_all(g)
 
 
 @pytest.fixture(scope="module")
 def hp8():
-    g = pt.build_graph(pt.load("configs/zf_8hp70.yaml"))
+    g = structure.build_graph(pt.load("configs/zf_8hp70.yaml").transmission)
     return g, analyse_all(g)
 
 
 @pytest.fixture(scope="module")
 def hp6():
-    g = pt.build_graph(pt.load("configs/zf_6hp26.yaml"))
+    g = structure.build_graph(pt.load("configs/zf_6hp26.yaml").transmission)
     return g, analyse_all(g)
 
 
@@ -610,14 +611,19 @@ ALL_DRIVES = [
     (name, state)
     for name in TRANSMISSIONS
     for state in [
-        r.engaged for r in analyse_all(pt.build_graph(pt.load(name))) if r.kind == "drive"
+        r.engaged
+        for r in analyse_all(structure.build_graph(pt.load(name).transmission))
+        if r.kind == "drive"
     ]
 ]
 
 
 @pytest.fixture(scope="module")
 def models():
-    return {name: rigid_model(pt.build_graph(pt.load(name))) for name in TRANSMISSIONS}
+    return {
+        name: rigid_model(structure.build_graph(pt.load(name).transmission))
+        for name in TRANSMISSIONS
+    }
 
 
 @pytest.mark.parametrize(
@@ -699,8 +705,8 @@ def simple_yaml(inp, out, brakes=(), clutches=()):
 
 
 def one_state(yaml_text, engaged=None):
-    t = pt.loads(yaml_text)
-    g = pt.build_graph(t)
+    t = pt.loads(yaml_text).transmission
+    g = structure.build_graph(t)
     return analyse_state(rigid_model(g), t.element_ids if engaged is None else engaged)
 
 
@@ -768,8 +774,8 @@ def test_redundant_consistent_clutches():
         assert not one.indeterminate and one.redundancy == 0
         assert one.output_torque == pytest.approx(1.0)
     # the gear table keeps only the determinate ones
-    t = pt.loads(simple_yaml("s", "r", clutches=[("s", "c"), ("c", "r")]))
-    table = gear_table(analyse_all(pt.build_graph(t)))
+    t = pt.loads(simple_yaml("s", "r", clutches=[("s", "c"), ("c", "r")])).transmission
+    table = gear_table(analyse_all(structure.build_graph(t)))
     assert [g.name for g in table.forward] == ["1"]
     assert {frozenset(s) for s in table.forward[0].states} == {
         frozenset({"K_sc"}),
@@ -964,11 +970,11 @@ def test_rigid_forces_are_the_stiff_limit_of_the_elastic_model():
     sun segments carry +R1 N·m from the underdrive to the output; plantrain reports both
     with the same sign.
     """
-    g = pt.build_graph(pt.load("ev-mst"))
+    g = structure.build_graph(pt.load("ev-mst").transmission)
     state = ["C_co", "C_ru1"]
     r = analyse_state(rigid_model(g), state)
-    full = pt.assemble(g)
-    red = pt.reduced_system(g, state)
+    full = structure.assemble(g)
+    red = structure.reduced_system(g, state)
     o = next(k for k, grp in enumerate(red.groups) if "so2" in grp)
     i = next(k for k, grp in enumerate(red.groups) if "su1" in grp)
     keep = [k for k in range(len(red.coordinates)) if k != o]

@@ -25,6 +25,7 @@ from pathlib import Path
 import pytest
 
 import plantrain as pt
+from plantrain import structure
 from plantrain.analysis.kinematics import (
     MAX_ENUMERATED_ELEMENTS,
     analyse_all,
@@ -32,12 +33,13 @@ from plantrain.analysis.kinematics import (
     rigid_model,
     state_count,
 )
+from plantrain.config.schema import Transmission
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benchmarks"))
 from bench_large import chain_yaml  # noqa: E402
 
 
-def teeth(t: pt.Transmission) -> dict[int, dict[str, int]]:
+def teeth(t: Transmission) -> dict[int, dict[str, int]]:
     return {int(ps.id[2:]): dict(ps.teeth) for ps in t.planetary_sets}
 
 
@@ -96,8 +98,8 @@ def walk(plan, z, engaged):
 
 @pytest.fixture(scope="module")
 def big():
-    t = pt.loads(chain_yaml(200, 10), "chain-200-10")
-    g = pt.build_graph(t)
+    t = pt.loads(chain_yaml(200, 10), "chain-200-10").transmission
+    g = structure.build_graph(t)
     return t, g, analyse_all(g)
 
 
@@ -146,8 +148,8 @@ def test_a_drive_of_200_sets_in_detail(big):
 
 @pytest.fixture(scope="module")
 def mid():
-    t = pt.loads(chain_yaml(40, 6), "chain-40-6")
-    return t, pt.build_graph(t)
+    t = pt.loads(chain_yaml(40, 6), "chain-40-6").transmission
+    return t, structure.build_graph(t)
 
 
 @pytest.mark.parametrize("state", [("B1", "B3", "B5"), ("B2", "B3", "B6"), ("B1", "B4", "B6")])
@@ -189,8 +191,10 @@ def test_speeds_slips_and_torques_of_40_sets(mid, state):
 
 def test_radii_instead_of_teeth_give_the_same_classes_and_float_ratios():
     """The same chain with base radii (1 mm per tooth): nothing exact, floats only."""
-    z = teeth(pt.loads(chain_yaml(40, 6)))
-    results = analyse_all(pt.build_graph(pt.loads(chain_yaml(40, 6, radii=True))))
+    z = teeth(pt.loads(chain_yaml(40, 6)).transmission)
+    results = analyse_all(
+        structure.build_graph(pt.loads(chain_yaml(40, 6, radii=True)).transmission)
+    )
     plan = stage_plan(40, 6)
     assert len(results) == 64
     for r in results:
@@ -228,7 +232,7 @@ shafts:
 brakes:
   - {id: B, body: r}
 """
-    r = analyse_state(rigid_model(pt.build_graph(pt.loads(text))), ["B"])
+    r = analyse_state(rigid_model(structure.build_graph(pt.loads(text).transmission)), ["B"])
     assert r.kind == "drive" and r.ratio_exact == 1 + F(72, 30)
     assert r.indeterminate and r.redundancy == 1
     assert r.shaft_torques["k1"] == pytest.approx(0.5, rel=1e-12)
@@ -239,16 +243,16 @@ brakes:
 
 def test_state_count_is_two_to_the_elements():
     for text, n in ((chain_yaml(12, 4), 4), (chain_yaml(9, 3), 3), (chain_yaml(5, 0), 0)):
-        t = pt.loads(text)
-        assert state_count(t) == state_count(pt.build_graph(t)) == 2**n
+        t = pt.loads(text).transmission
+        assert state_count(t) == state_count(structure.build_graph(t)) == 2**n
     assert isinstance(MAX_ENUMERATED_ELEMENTS, int) and 10 <= MAX_ENUMERATED_ELEMENTS <= 20
 
 
 def test_odd_brake_count_single_brake_set():
     """chain_yaml(9, 3): a pair (sets 1, 2), then set 3 alone with brake B3 on its ring."""
-    t = pt.loads(chain_yaml(9, 3))
+    t = pt.loads(chain_yaml(9, 3)).transmission
     z = teeth(t)
-    results = {r.engaged: r for r in analyse_all(pt.build_graph(t))}
+    results = {r.engaged: r for r in analyse_all(structure.build_graph(t))}
     for a, b3 in itertools.product(("B1", "B2"), (True, False)):
         state = (a, "B3") if b3 else (a,)
         r = results[state]

@@ -23,9 +23,11 @@ import scipy.linalg
 import yaml
 
 import plantrain as pt
+from plantrain import structure
 from plantrain.analysis.campbell import crossings, mesh_orders, teeth_from_radius
 from plantrain.analysis.kinematics import analyse_state, rigid_model
 from plantrain.analysis.modal import mac, modes
+from plantrain.config.schema import Transmission
 from plantrain.structure.graph import edges_of
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -37,10 +39,10 @@ EV_MST = ROOT / "plantrain" / "config" / "presets" / "ev-mst.yaml"
 
 
 def solve(source, engaged=(), planets="lumped"):
-    t = pt.load(source) if not isinstance(source, pt.Transmission) else source
-    g = pt.build_graph(t, planets=planets)
-    full = pt.assemble(g)
-    system = pt.reduce(full, pt.merge(g, engaged))
+    t = pt.load(source).transmission if not isinstance(source, Transmission) else source
+    g = structure.build_graph(t, planets=planets)
+    full = structure.assemble(g)
+    system = structure.reduce(full, structure.merge(g, engaged))
     return g, full, system, modes(full, system)
 
 
@@ -240,9 +242,9 @@ def engagement_rows(engaged):
 
 @pytest.fixture(scope="module")
 def ev():
-    t = pt.load("ev-mst")
-    g = pt.build_graph(t)
-    return t, g, pt.assemble(g)
+    t = pt.load("ev-mst").transmission
+    g = structure.build_graph(t)
+    return t, g, structure.assemble(g)
 
 
 def test_rigid_body_modes_equal_kinematic_dof_in_all_64_states(ev):
@@ -251,7 +253,7 @@ def test_rigid_body_modes_equal_kinematic_dof_in_all_64_states(ev):
     _, g, full = ev
     assert list(full.coordinates) == EV_NAMES
     RD = ev_constraint_rows()
-    all_states = list(pt.states(g))
+    all_states = list(structure.states(g))
     assert len(all_states) == 64
     rm = rigid_model(g)
     kinds = set()
@@ -259,7 +261,7 @@ def test_rigid_body_modes_equal_kinematic_dof_in_all_64_states(ev):
         E = engagement_rows(state)
         n_reduced = 16 - np.linalg.matrix_rank(E) if len(E) else 16
         dof = 16 - np.linalg.matrix_rank(np.vstack([RD, E]))
-        system = pt.reduce(full, pt.merge(g, state))
+        system = structure.reduce(full, structure.merge(g, state))
         m = modes(full, system, damped=False)
         assert len(system.coordinates) == n_reduced, state
         assert m.rigid_body_modes == dof, state
@@ -286,7 +288,7 @@ def test_rigid_body_modes_equal_kinematic_dof_in_all_64_states(ev):
 def test_tie_up_and_drive_states_count_every_coordinate(ev, state, kind, n_reduced, dof):
     _, g, full = ev
     assert analyse_state(rigid_model(g), state).kind == kind
-    system = pt.reduce(full, pt.merge(g, state))
+    system = structure.reduce(full, structure.merge(g, state))
     m = modes(full, system)
     assert len(system.coordinates) == n_reduced
     assert m.rigid_body_modes == dof
@@ -310,7 +312,7 @@ shafts:
 
 
 def test_two_inertia_shaft_closed_form():
-    t = pt.loads(TWO_INERTIA)
+    t = pt.loads(TWO_INERTIA).transmission
     assert t.planetary_sets == []
     _, _, system, m = solve(t)
     I1, I2, k = 0.02, 0.05, 1.0e4
@@ -329,7 +331,7 @@ def test_two_inertia_shaft_closed_form():
 
 def test_energy_shares_sum_to_one_in_ev_mst_gear(ev):
     t, g, full = ev
-    system = pt.reduce(full, pt.merge(g, ["C_ru1", "C_ro1"]))
+    system = structure.reduce(full, structure.merge(g, ["C_ru1", "C_ro1"]))
     m = modes(full, system)
     n_modes = len(m.omega)
     assert n_modes == 13
@@ -353,7 +355,7 @@ def test_energy_shares_sum_to_one_in_ev_mst_gear(ev):
 
 @pytest.fixture(scope="module")
 def own_set():
-    return pt.loads(simple_set_yaml(**OWN))
+    return pt.loads(simple_set_yaml(**OWN)).transmission
 
 
 def test_lumped_set_matches_hand_matrices(own_set):
@@ -424,7 +426,7 @@ def proportional_yaml(beta, source=EV_MST):
             mesh["damping"] = beta * float(mesh["stiffness"])
     for s in data["shafts"]:
         s["damping"] = beta * float(s["stiffness"])
-    return pt.loads(yaml.safe_dump(data))
+    return pt.loads(yaml.safe_dump(data)).transmission
 
 
 def test_stiffness_proportional_damping_from_yaml_single_set():
@@ -433,7 +435,7 @@ def test_stiffness_proportional_damping_from_yaml_single_set():
     params.update(
         csp=beta * OWN["ksp"], crp=beta * OWN["krp"], cs=beta * OWN["ks"], cc=beta * OWN["kc"]
     )
-    _, _, system, m = solve(pt.loads(simple_set_yaml(**params)), ["B"])
+    _, _, system, m = solve(pt.loads(simple_set_yaml(**params)).transmission, ["B"])
     np.testing.assert_allclose(system.C, beta * system.K, rtol=1e-12, atol=1e-15)
     zeta = beta * m.omega / 2
     np.testing.assert_allclose(m.damping_ratios, zeta, rtol=1e-6)
@@ -524,7 +526,7 @@ def test_mac_of_hand_vectors():
 
 def test_mac_of_one_state_with_itself(ev):
     _, g, full = ev
-    m = modes(full, pt.reduce(full, pt.merge(g, ["C_co", "C_ru1"])))
+    m = modes(full, structure.reduce(full, structure.merge(g, ["C_co", "C_ru1"])))
     M = mac(m.body_shapes, m.body_shapes)
     assert M.shape == (13, 13)
     np.testing.assert_allclose(np.diag(M), 1.0, rtol=1e-12)
@@ -538,8 +540,8 @@ def test_mac_of_one_state_with_itself(ev):
 
 def test_mac_between_neighbouring_gears(ev):
     _, g, full = ev
-    m1 = modes(full, pt.reduce(full, pt.merge(g, ["C_co", "C_ru1"])))
-    m2 = modes(full, pt.reduce(full, pt.merge(g, ["C_co", "C_ru2"])))
+    m1 = modes(full, structure.reduce(full, structure.merge(g, ["C_co", "C_ru1"])))
+    m2 = modes(full, structure.reduce(full, structure.merge(g, ["C_co", "C_ru2"])))
     assert m1.bodies == m2.bodies
     M = mac(m1.body_shapes, m2.body_shapes)
     assert M.shape == (len(m1.omega), len(m2.omega))
@@ -576,8 +578,8 @@ brakes:
 
 @pytest.fixture(scope="module")
 def toothed():
-    t = pt.loads(TOOTHED)
-    g = pt.build_graph(t)
+    t = pt.loads(TOOTHED).transmission
+    g = structure.build_graph(t)
     state = analyse_state(rigid_model(g), ["B"])
     return g, state
 
@@ -621,8 +623,8 @@ def test_crossings_at_60_f_over_h_order(toothed):
 
 def test_crossings_with_the_sets_own_modes(toothed):
     g, state = toothed
-    full = pt.assemble(g)
-    m = modes(full, pt.reduce(full, pt.merge(g, ["B"])), damped=False)
+    full = structure.assemble(g)
+    m = modes(full, structure.reduce(full, structure.merge(g, ["B"])), damped=False)
     orders = mesh_orders(edges_of(g, "mesh"), state, module=1.5e-3)
     order = ZS * (1 - 1 / (1 + ZR / ZS))
     found = crossings(orders, list(m.frequencies_hz), (0.0, 1.0e6), harmonics=2)

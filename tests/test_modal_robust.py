@@ -19,6 +19,7 @@ import yaml
 import plantrain as pt
 import plantrain.analysis.linalg as la
 import plantrain.analysis.modal as pm
+from plantrain import structure
 from plantrain.analysis.linalg import generalized_modes, psd_factor
 from plantrain.config import presets
 from plantrain.output.cli import main
@@ -188,10 +189,10 @@ def test_the_damped_solve_never_calls_the_generalized_eigensolver(monkeypatch):
         return real_eig(a, *args, **kw)
 
     monkeypatch.setattr(scipy.linalg, "eig", eig)
-    t = pt.loads(two_locked_sets_yaml())
-    g = pt.build_graph(t)
-    full = pt.assemble(g)
-    m = pm.modes(full, pt.reduce(full, pt.merge(g, ["B_sun"])))
+    t = pt.loads(two_locked_sets_yaml()).transmission
+    g = structure.build_graph(t)
+    full = structure.assemble(g)
+    m = pm.modes(full, structure.reduce(full, structure.merge(g, ["B_sun"])))
     assert m.warnings == ()
     assert np.all(np.isfinite(m.damping_ratios))
 
@@ -232,10 +233,10 @@ shafts:
   - {{id: k1, between: [A, B], stiffness: {k1!r}}}
   - {{id: k2, between: [B, C], stiffness: {k2!r}}}
 """
-    )
-    g = pt.build_graph(t)
-    full = pt.assemble(g)
-    m = pm.modes(full, pt.reduce(full, pt.merge(g, [])))
+    ).transmission
+    g = structure.build_graph(t)
+    full = structure.assemble(g)
+    m = pm.modes(full, structure.reduce(full, structure.merge(g, [])))
     b = k1 * (1 / m1 + 1 / m2) + k2 * (1 / m2 + 1 / m3)
     c = k1 * k2 * (m1 + m2 + m3) / (m1 * m2 * m3)
     hi = (b + math.sqrt(b * b - 4 * c)) / 2
@@ -294,10 +295,10 @@ def test_minimal_set_accuracy_at_1e_30_and_1e30_against_mpmath():
     import mpmath as mp
 
     given = dict(Is=9.614e-5, Ip=1.0e-30, Ic=1.0e30)
-    t = pt.loads(minimal_yaml(**given))
-    g = pt.build_graph(t)
-    full = pt.assemble(g)
-    m = pm.modes(full, pt.reduce(full, pt.merge(g, ["B_ring"])))
+    t = pt.loads(minimal_yaml(**given)).transmission
+    g = structure.build_graph(t)
+    full = structure.assemble(g)
+    m = pm.modes(full, structure.reduce(full, structure.merge(g, ["B_ring"])))
     K, M = ring_held_KM(**given)
     with mp.workdps(140):
         s = [1 / mp.sqrt(mp.mpf(x)) for x in np.diag(M)]
@@ -389,10 +390,10 @@ def test_jacobi_failure_falls_back_to_eigh_with_a_warning(monkeypatch):
         raise np.linalg.LinAlgError("one-sided Jacobi SVD did not converge")
 
     monkeypatch.setattr(la, "jacobi_svd", fail)
-    t = pt.loads(minimal_yaml())
-    g = pt.build_graph(t)
-    full = pt.assemble(g)
-    m = pm.modes(full, pt.reduce(full, pt.merge(g, ["B_ring"])))
+    t = pt.loads(minimal_yaml()).transmission
+    g = structure.build_graph(t)
+    full = structure.assemble(g)
+    m = pm.modes(full, structure.reduce(full, structure.merge(g, ["B_ring"])))
     K, M = ring_held_KM(1.0e-4, 2.0e-5, 3.0e-3)
     np.testing.assert_allclose(
         m.omega, np.sqrt(scipy.linalg.eigh(K, M, eigvals_only=True)[1:]), rtol=1e-9

@@ -17,6 +17,7 @@ import numpy as np
 import pytest
 
 import plantrain as pt
+from plantrain import structure
 
 NAMES = [f"{b}{s}" for s in ("u1", "u2", "o1", "o2") for b in "spcr"]
 IDX = {n: i for i, n in enumerate(NAMES)}
@@ -40,12 +41,12 @@ VF_PAIRS = {
 
 @pytest.fixture(scope="module")
 def t():
-    return pt.load("ev-mst")
+    return pt.load("ev-mst").transmission
 
 
 @pytest.fixture(scope="module")
 def full(t):
-    return pt.assemble(pt.build_graph(t))
+    return structure.assemble(structure.build_graph(t))
 
 
 def shaft_values(t, attr):

@@ -634,16 +634,16 @@ SHIPPED = sorted(
 
 @pytest.mark.parametrize("path", SHIPPED, ids=lambda p: p.name)
 def test_shipped_transmissions_have_no_warnings(path):
-    assert pt.load(path).warnings == []
+    assert pt.load(path).transmission.warnings == []
 
 
 @pytest.mark.parametrize("name", sorted(presets.available()))
 def test_presets_have_no_warnings(name):
-    assert pt.load(name).warnings == []
+    assert pt.load(name).transmission.warnings == []
 
 
 def test_good_test_transmission_has_no_warnings():
-    assert pt.load(DATA / "good" / "minimal.yaml").warnings == []
+    assert pt.load(DATA / "good" / "minimal.yaml").transmission.warnings == []
 
 
 WARN_FILES = sorted(
@@ -654,7 +654,7 @@ WARN_FILES = sorted(
 @pytest.mark.parametrize("path", WARN_FILES, ids=lambda p: p.stem)
 def test_each_warning_case_has_only_its_warning(path):
     """The warn corpus files are minimal.yaml plus one oddity: nothing else is warned."""
-    t = pt.load(path)
+    t = pt.load(path).transmission
     assert len(t.warnings) == 1, [w.format() for w in t.warnings]
 
 

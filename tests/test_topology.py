@@ -9,21 +9,22 @@ import numpy as np
 import pytest
 
 import plantrain as pt
+from plantrain import structure
 
 
 @pytest.fixture(scope="module")
 def t():
-    return pt.load("ev-mst")
+    return pt.load("ev-mst").transmission
 
 
 @pytest.fixture(scope="module")
 def g(t):
-    return pt.build_graph(t)
+    return structure.build_graph(t)
 
 
 @pytest.fixture(scope="module")
 def full(g):
-    return pt.assemble(g)
+    return structure.assemble(g)
 
 
 def row_sums_ok(topo):
@@ -37,7 +38,7 @@ def row_sums_ok(topo):
 
 def test_two_ring_brakes_hold_two_rings(g):
     """C_ru1 + C_ro1: 14 coordinates, ru1 and ro1 held (zero rows of T)."""
-    topo = pt.merge(g, ["C_ru1", "C_ro1"])
+    topo = structure.merge(g, ["C_ru1", "C_ro1"])
     assert len(topo.coordinates) == 14 and topo.T.shape == (16, 14)
     assert set(topo.held) == {"ru1", "ro1"}
     row_sums_ok(topo)
@@ -48,13 +49,13 @@ def test_carrier_clutch_merges_its_sun_and_carrier(t, g):
     pair = {c.id: set(c.between) for c in t.clutches}["C_cu"]
     kinds = {b.id: b.kind for b in t.bodies}
     assert sorted(kinds[b] for b in pair) == ["carrier", "sun"]
-    topo = pt.merge(g, ["C_cu"])
+    topo = structure.merge(g, ["C_cu"])
     assert len(topo.coordinates) == 15 and topo.held == ()
     assert [set(grp) for grp in topo.groups if len(grp) > 1] == [pair]
     row_sums_ok(topo)
 
 
-STATES = list(pt.states(pt.build_graph(pt.load("ev-mst"))))
+STATES = list(structure.states(structure.build_graph(pt.load("ev-mst").transmission)))
 
 
 def test_states_are_all_64_subsets():
@@ -65,8 +66,8 @@ def test_states_are_all_64_subsets():
 @pytest.mark.parametrize("engaged", STATES, ids=lambda s: "+".join(s) or "none")
 def test_reduced_matrices_in_every_state(g, full, engaged):
     """Tᵀ X T by hand; symmetric; M > 0; K ≥ 0 with n − rank([R; D]·T) zero eigenvalues."""
-    topo = pt.merge(g, engaged)
-    red = pt.reduce(full, topo)
+    topo = structure.merge(g, engaged)
+    red = structure.reduce(full, topo)
     T = topo.T
     row_sums_ok(topo)
     for got, X in ((red.M, full.M), (red.C, full.C), (red.K, full.K)):
@@ -84,7 +85,7 @@ def test_reduced_matrices_in_every_state(g, full, engaged):
 def test_unknown_element_raises(g):
     """An id that is no clutch or brake is a TopologyError, not silently ignored."""
     with pytest.raises(pt.TopologyError):
-        pt.merge(g, ["C_ru1", "C_xx"])
+        structure.merge(g, ["C_ru1", "C_xx"])
 
 
 def test_individual_planets_lump_back(t, full):
@@ -93,7 +94,7 @@ def test_individual_planets_lump_back(t, full):
     P sends every copy of a planet to the lumped planet, every other body to itself, so
     Pᵀ K P sums the three copies' rows and columns; M and C must lump the same way.
     """
-    ind = pt.assemble(pt.build_graph(t, planets="individual"))
+    ind = structure.assemble(structure.build_graph(t, planets="individual"))
     assert len(ind.coordinates) == 16 + 4 * 2
     planets = {b.id for b in t.bodies if b.kind == "planet"}
     lumped = {name: name.split(".")[0] for name in ind.coordinates}

@@ -1,0 +1,416 @@
+"""The object to program against: one validated transmission and everything that follows from it.
+
+A :class:`Drivetrain` binds the analyses as methods (the graph, the clutch states, the gear
+table, the matrices and modes of a state, the Campbell data, the drawing) over the pure
+functions of :mod:`plantrain.structure` and :mod:`plantrain.analysis`. It is immutable: what it
+computes is cached, a change gives a new, validated object (:meth:`Drivetrain.with_changes`).
+
+>>> import plantrain as pt
+>>> dt = pt.load("ev-mst")
+>>> dt.input, dt.output
+('su1', 'so2')
+>>> st = dt.state(["C_ru1", "C_co"])
+>>> st is dt.gear(1), st.engaged, st.dof
+(True, ('C_co', 'C_ru1'), 1)
+>>> len(st.coordinates) == st.dof + len(st.modes().omega)
+True
+>>> dt.with_changes({"su1.inertia": 0.02}).bodies[0].inertia
+0.02
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable, Mapping, Sequence
+from dataclasses import dataclass, field
+from fractions import Fraction
+from functools import cached_property
+from typing import TYPE_CHECKING, Any, Literal
+
+import networkx as nx
+import numpy as np
+
+from .config.schema import Body, Brake, Clutch, GearPair, PlanetarySet, Transmission
+from .errors import Issue, ModelError, TopologyError
+
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
+
+    from .analysis.campbell import Crossing, MeshOrder
+    from .analysis.kinematics import GearTable, RigidModel, StateResult
+    from .analysis.modal import Modes
+    from .structure.assembly import FullSystem, ReducedSystem
+    from .structure.graph import MeshEdge
+    from .structure.topology import Topology
+
+PlanetModel = Literal["lumped", "individual"]
+
+
+def _frozen(a: np.ndarray) -> np.ndarray:
+    """A read-only view: a result handed out cannot be changed behind the object's back."""
+    v = a.view()
+    v.flags.writeable = False
+    return v
+
+
+@dataclass(frozen=True, eq=False)
+class Drivetrain:
+    """A validated transmission; build one with :func:`plantrain.load`, :func:`plantrain.loads`
+    or :meth:`Drivetrain.from_dict`."""
+
+    transmission: Transmission
+    planets: PlanetModel = "lumped"
+
+    # ------------------------------------------------------------------ construction
+
+    @classmethod
+    def from_dict(cls, data: Mapping[str, Any], source: str = "<dict>") -> Drivetrain:
+        """A transmission built in code: the same checks as a file, errors as ConfigError
+        naming the field path."""
+        from .config.io import SourceMap
+        from .config.schema import parse_transmission
+
+        return cls(parse_transmission(dict(data), SourceMap(source)))
+
+    def with_changes(
+        self, changes: Mapping[str, Any] | None = None, /, **fields: Any
+    ) -> Drivetrain:
+        """A modified, validated copy.
+
+        ``changes`` maps a dotted path to a new value; a list item is named by its id
+        (``"bodies.su1.inertia"``, ``"planetary_sets.PG1.teeth.ring"``), or a path may start
+        at any id (``"su1.inertia"``, ``"S1.stiffness"``). Keyword arguments replace top-level
+        fields (``title=...``, ``input=...``)."""
+        from .config.changes import apply_changes
+
+        data = apply_changes(self.to_dict(), {**(changes or {}), **fields}, self.source)
+        return type(self).from_dict(data, source=f"{self.source} (changed)")
+
+    def to_dict(self) -> dict[str, Any]:
+        """The fields as written (defaults left out), ready for YAML or :meth:`from_dict`."""
+        return self.transmission.model_dump(mode="python", exclude_unset=True)
+
+    # ------------------------------------------------------------------ the data
+
+    @property
+    def title(self) -> str:
+        return self.transmission.title
+
+    @property
+    def source(self) -> str:
+        """The file (or ``<string>``, ``<dict>``) the transmission came from."""
+        return self.transmission.source
+
+    @property
+    def warnings(self) -> tuple[Issue, ...]:
+        """Oddities worth a look that did not stop validation."""
+        return tuple(self.transmission.warnings)
+
+    @property
+    def input(self) -> str:
+        return self.transmission.input
+
+    @property
+    def output(self) -> str:
+        return self.transmission.output
+
+    @property
+    def elements(self) -> tuple[str, ...]:
+        """Shift-element ids: clutches, then brakes, in file order (the enumeration order)."""
+        return tuple(self.transmission.element_ids)
+
+    @property
+    def bodies(self) -> tuple[Body, ...]:
+        return tuple(self.transmission.bodies)
+
+    @property
+    def sets(self) -> tuple[PlanetarySet, ...]:
+        return tuple(self.transmission.planetary_sets)
+
+    @property
+    def gear_pairs(self) -> tuple[GearPair, ...]:
+        return tuple(self.transmission.gear_pairs)
+
+    @property
+    def clutches(self) -> tuple[Clutch, ...]:
+        return tuple(self.transmission.clutches)
+
+    @property
+    def brakes(self) -> tuple[Brake, ...]:
+        return tuple(self.transmission.brakes)
+
+    @property
+    def meshes(self) -> tuple[MeshEdge, ...]:
+        """Every gear mesh (sets, then fixed-axis pairs), with its id, radii and properties."""
+        from .structure.graph import edges_of
+
+        return tuple(edges_of(self.graph(), "mesh"))
+
+    def __repr__(self) -> str:
+        t = self.transmission
+        return (
+            f"<Drivetrain {t.title!r}: {len(t.bodies)} bodies, {len(t.planetary_sets)} sets, "
+            f"{len(self.elements)} elements, input {t.input}, output {t.output}>"
+        )
+
+    # ------------------------------------------------------------------ derived views
+
+    def graph(self, planets: PlanetModel | None = None) -> nx.MultiGraph:
+        """The networkx view (frozen: derived data, not a place to edit the model)."""
+        return self._graph(planets or self.planets)
+
+    def _graph(self, planets: PlanetModel) -> nx.MultiGraph:
+        cache = self._cache("graphs")
+        if planets not in cache:
+            from .structure.graph import build_graph
+
+            if planets == "individual":
+                from .config.limits import too_many_coordinates
+
+                too_much = too_many_coordinates(self.transmission)
+                if too_much is not None:
+                    raise ModelError(f"{too_much.message}\n    hint: {too_much.hint}")
+            cache[planets] = nx.freeze(build_graph(self.transmission, planets=planets))
+        return cache[planets]
+
+    def _cache(self, name: str) -> dict:
+        # a frozen dataclass keeps its derived data in its own __dict__, never in a field
+        return self.__dict__.setdefault("_" + name, {})
+
+    @cached_property
+    def rigid(self) -> RigidModel:
+        """The rigid view shared by every state (base motions found once)."""
+        from .analysis.kinematics import rigid_model
+
+        return rigid_model(self.graph("lumped"))
+
+    @cached_property
+    def full(self) -> FullSystem:
+        """The unreduced M, C, K over every body (needs every mesh's radii)."""
+        from .config.schema import require_radii
+        from .structure.assembly import assemble
+
+        require_radii(self.transmission)
+        return assemble(self.graph())
+
+    # ------------------------------------------------------------------ states and gears
+
+    def state(self, engaged: Iterable[str] = ()) -> State:
+        """One clutch state by its engaged elements (any order)."""
+        from .structure.topology import _check_engaged
+
+        if isinstance(engaged, str):
+            engaged = (engaged,)
+        key = _check_engaged(self.graph(), engaged, known=self.elements)
+        cache = self._cache("states")
+        if key not in cache:
+            cache[key] = State(self, key)
+        return cache[key]
+
+    def states(self) -> tuple[State, ...]:
+        """Every clutch state, in enumeration order (element k is bit k)."""
+        from .analysis.kinematics import MAX_ENUMERATED_ELEMENTS
+
+        n = len(self.elements)
+        if n > MAX_ENUMERATED_ELEMENTS:
+            raise ModelError(
+                f"{self.source} has {n} shift elements: 2^{n} states are too many to list"
+                f"\n    hint: ask for single states with `state([...])` (at most "
+                f"{MAX_ENUMERATED_ELEMENTS} elements are enumerated)"
+            )
+        ids = self.elements
+        return tuple(
+            self.state(tuple(e for k, e in enumerate(ids) if code >> k & 1))
+            for code in range(2**n)
+        )
+
+    def gears(self, rtol: float = 1e-9) -> GearTable:
+        """The gear table: forward and reverse gears, steps, spread and single-swap shifts."""
+        cache = self._cache("gears")
+        if rtol not in cache:
+            from .analysis.kinematics import gear_table
+
+            cache[rtol] = gear_table([s.analysis for s in self.states()], rtol)
+        return cache[rtol]
+
+    def gear(self, name: int | str) -> State:
+        """The state of a gear by its name in the table: 1, 2, … or "R1"; the first listed
+        state when several give that gear."""
+        table = self.gears()
+        wanted = str(name).upper()
+        for g in (*table.forward, *table.reverse):
+            if g.name == wanted:
+                return self.state(g.states[0])
+        names = [g.name for g in (*table.forward, *table.reverse)]
+        raise TopologyError(
+            f"{self.source} has no gear {name!r}; its gears: {', '.join(names) or 'none'}"
+        )
+
+    # ------------------------------------------------------------------ other analyses
+
+    def campbell(
+        self,
+        speed: tuple[float, float] = (0.0, 6000.0),
+        harmonics: int = 3,
+        gears: Sequence[int | str] | None = None,
+        module: float = 1.5e-3,
+    ) -> Campbell:
+        """Mesh orders, elastic frequencies and their crossings per gear over an input
+        speed range [rpm]: the data of a Campbell diagram, not a picture. ``module`` [m]
+        derives tooth counts where a mesh gives only radii (20° pressure angle)."""
+        from .analysis.campbell import crossings, mesh_orders
+
+        if gears is None:
+            table = self.gears()
+            chosen = [self.state(g.states[0]) for g in (*table.forward, *table.reverse)]
+            names = [g.name for g in (*table.forward, *table.reverse)]
+        else:
+            chosen = [self.gear(g) for g in gears]
+            names = [str(g).upper() for g in gears]
+        lo_hi = (float(speed[0]), float(speed[1]))
+        out = []
+        for name, st in zip(names, chosen):
+            freqs = tuple(float(f) for f in st.modes(damped=False).frequencies_hz)
+            orders = tuple(mesh_orders(list(self.meshes), st.analysis, module))
+            found = tuple(crossings(list(orders), list(freqs), lo_hi, harmonics))
+            out.append(CampbellGear(name, st.engaged, st.ratio, freqs, orders, found))
+        return Campbell(lo_hi, harmonics, tuple(out))
+
+    def draw(self, engaged: Iterable[str] = (), ax: Any = None) -> Figure:
+        """The topology drawn with ``engaged`` closed; into ``ax`` when given."""
+        from .output.plot import draw_topology
+
+        key = () if not engaged else self.state(engaged).engaged
+        return draw_topology(self.transmission, self.graph(), key, ax=ax)
+
+
+@dataclass(frozen=True, eq=False)
+class State:
+    """One clutch state of a drivetrain: its rigid view and its reduced matrices."""
+
+    drivetrain: Drivetrain = field(repr=False)
+    engaged: tuple[str, ...]
+
+    def __repr__(self) -> str:
+        ratio = "" if self.ratio is None else f", ratio {self.ratio:.6g}"
+        return f"<State {' + '.join(self.engaged) or 'nothing engaged'}: {self.kind}{ratio}>"
+
+    # ------------------------------------------------------------------ rigid view
+
+    @cached_property
+    def analysis(self) -> StateResult:
+        """Kinematics and statics of the state (unit input speed and torque)."""
+        from .analysis.kinematics import analyse_state
+
+        return analyse_state(self.drivetrain.rigid, self.engaged)
+
+    @property
+    def kind(self) -> str:
+        """drive, neutral, tie-up or output-held."""
+        return self.analysis.kind
+
+    @property
+    def is_drive(self) -> bool:
+        return self.analysis.is_drive
+
+    @property
+    def dof(self) -> int:
+        """Rigid degrees of freedom (1 for a gear)."""
+        return self.analysis.dof
+
+    @property
+    def ratio(self) -> float | None:
+        """Input speed over output speed, None when not a drive."""
+        return self.analysis.ratio
+
+    @property
+    def ratio_exact(self) -> Fraction | None:
+        """The ratio as a fraction when every mesh gives teeth."""
+        return self.analysis.ratio_exact
+
+    @property
+    def speeds(self) -> Mapping[str, float | None]:
+        """Body speeds over the input speed."""
+        return self.analysis.speeds
+
+    @property
+    def slips(self) -> Mapping[str, float | None]:
+        """Open elements' slip speeds over the input speed."""
+        return self.analysis.slips
+
+    @property
+    def reactions(self) -> Mapping[str, float]:
+        """Torque each engaged element carries per unit input torque [N·m]."""
+        return self.analysis.reactions
+
+    @property
+    def output_torque(self) -> float | None:
+        return self.analysis.output_torque
+
+    # ------------------------------------------------------------------ matrices
+
+    @cached_property
+    def topology(self) -> Topology:
+        """The merged coordinates of the state (θ_full = T·θ)."""
+        from .structure.topology import merge
+
+        return merge(self.drivetrain.graph(), self.engaged)
+
+    @cached_property
+    def system(self) -> ReducedSystem:
+        from .structure.assembly import reduce
+
+        return reduce(self.drivetrain.full, self.topology)
+
+    @property
+    def M(self) -> np.ndarray:
+        return _frozen(self.system.M)
+
+    @property
+    def C(self) -> np.ndarray:
+        return _frozen(self.system.C)
+
+    @property
+    def K(self) -> np.ndarray:
+        return _frozen(self.system.K)
+
+    @property
+    def T(self) -> np.ndarray:
+        return _frozen(self.system.T)
+
+    @property
+    def coordinates(self) -> tuple[str, ...]:
+        return self.system.coordinates
+
+    @property
+    def groups(self) -> tuple[tuple[str, ...], ...]:
+        return self.system.groups
+
+    def modes(self, damped: bool = True) -> Modes:
+        """Natural frequencies, mass-normalised shapes, damping and energy shares."""
+        cache = self.__dict__.setdefault("_modes", {})
+        if damped not in cache:
+            from .analysis.modal import modes
+
+            cache[damped] = modes(self.drivetrain.full, self.system, damped=damped)
+        return cache[damped]
+
+
+@dataclass(frozen=True)
+class CampbellGear:
+    """One gear's part of a Campbell diagram."""
+
+    gear: str
+    engaged: tuple[str, ...]
+    ratio: float | None
+    frequencies_hz: tuple[float, ...]
+    orders: tuple[MeshOrder, ...]
+    crossings: tuple[Crossing, ...]
+
+
+@dataclass(frozen=True)
+class Campbell:
+    """Mesh-order lines against elastic frequencies over an input speed range [rpm]."""
+
+    speed_rpm: tuple[float, float]
+    harmonics: int
+    gears: tuple[CampbellGear, ...]
