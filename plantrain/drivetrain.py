@@ -60,6 +60,12 @@ class Drivetrain:
     transmission: Transmission
     planets: PlanetModel = "lumped"
 
+    def __post_init__(self) -> None:
+        if self.transmission._smap is None:  # built in code, never cross-checked
+            data = self.transmission.model_dump(mode="python", exclude_unset=True)
+            checked = type(self).from_dict(data).transmission
+            object.__setattr__(self, "transmission", checked)
+
     # ------------------------------------------------------------------ construction
 
     @classmethod
