@@ -6,8 +6,10 @@ from __future__ import annotations
 import dataclasses
 from fractions import Fraction
 
+import networkx as nx
 import numpy as np
 import pytest
+from pydantic import ValidationError
 
 import plantrain as pt
 from plantrain.analysis.kinematics import analyse_all, gear_table
@@ -89,7 +91,7 @@ def test_objects_are_frozen_and_their_arrays_read_only(ev):
     for a in (st.M, st.C, st.K, st.T):
         with pytest.raises(ValueError):
             a[0, 0] = 1.0
-    with pytest.raises(Exception):  # pydantic: a frozen instance
+    with pytest.raises(ValidationError, match="frozen"):
         ev.transmission.title = "x"  # type: ignore[misc]
 
 
@@ -176,5 +178,5 @@ def test_repr_is_one_line(ev):
 def test_the_graph_view_is_frozen(ev):
     g = ev.graph()
     assert g is ev.graph()
-    with pytest.raises(Exception):  # networkx: frozen graph can't be modified
+    with pytest.raises(nx.NetworkXError, match="Frozen"):
         g.add_node("x")
