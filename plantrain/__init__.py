@@ -20,9 +20,10 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from .drivetrain import Campbell, Drivetrain, State
+from .drivetrain import Campbell, Drivetrain
 from .errors import ConfigError, ModelError, OutputError, PlantrainError, SolverError, TopologyError
 from .scenario import Scenario, load_scenario, simulate
+from .state import State
 
 __version__ = "0.1.0"
 

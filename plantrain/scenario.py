@@ -12,8 +12,9 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from .config.scenario import Scenario as ScenarioData
-from .drivetrain import Drivetrain, State
+from .drivetrain import Drivetrain
 from .errors import Issue
+from .state import State
 
 if TYPE_CHECKING:
     from .dynamics.simulate import SimulationResult

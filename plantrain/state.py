@@ -1,0 +1,138 @@
+"""One clutch state of a drivetrain: its rigid view and its reduced matrices, computed on first
+use and kept (read-only) for the life of the object."""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from fractions import Fraction
+from functools import cached_property
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+if TYPE_CHECKING:
+    from .analysis.kinematics import StateResult
+    from .analysis.modal import Modes
+    from .drivetrain import Drivetrain
+    from .structure.assembly import ReducedSystem
+    from .structure.topology import Topology
+
+
+def _frozen(a: np.ndarray) -> np.ndarray:
+    """A read-only view: a result handed out cannot be changed behind the object's back."""
+    v = a.view()
+    v.flags.writeable = False
+    return v
+
+
+@dataclass(frozen=True, eq=False)
+class State:
+    """One clutch state of a drivetrain: its rigid view and its reduced matrices."""
+
+    drivetrain: Drivetrain = field(repr=False)
+    engaged: tuple[str, ...]
+
+    def __repr__(self) -> str:
+        ratio = "" if self.ratio is None else f", ratio {self.ratio:.6g}"
+        return f"<State {' + '.join(self.engaged) or 'nothing engaged'}: {self.kind}{ratio}>"
+
+    # ------------------------------------------------------------------ rigid view
+
+    @cached_property
+    def analysis(self) -> StateResult:
+        """Kinematics and statics of the state (unit input speed and torque)."""
+        from .analysis.kinematics import analyse_state
+
+        return analyse_state(self.drivetrain.rigid, self.engaged)
+
+    @property
+    def kind(self) -> str:
+        """drive, neutral, tie-up or output-held."""
+        return self.analysis.kind
+
+    @property
+    def is_drive(self) -> bool:
+        return self.analysis.is_drive
+
+    @property
+    def dof(self) -> int:
+        """Rigid degrees of freedom (1 for a gear)."""
+        return self.analysis.dof
+
+    @property
+    def ratio(self) -> float | None:
+        """Input speed over output speed, None when not a drive."""
+        return self.analysis.ratio
+
+    @property
+    def ratio_exact(self) -> Fraction | None:
+        """The ratio as a fraction when every mesh gives teeth."""
+        return self.analysis.ratio_exact
+
+    @property
+    def speeds(self) -> Mapping[str, float | None]:
+        """Body speeds over the input speed."""
+        return self.analysis.speeds
+
+    @property
+    def slips(self) -> Mapping[str, float | None]:
+        """Open elements' slip speeds over the input speed."""
+        return self.analysis.slips
+
+    @property
+    def reactions(self) -> Mapping[str, float]:
+        """Torque each engaged element carries per unit input torque [N·m]."""
+        return self.analysis.reactions
+
+    @property
+    def output_torque(self) -> float | None:
+        return self.analysis.output_torque
+
+    # ------------------------------------------------------------------ matrices
+
+    @cached_property
+    def topology(self) -> Topology:
+        """The merged coordinates of the state (θ_full = T·θ)."""
+        from .structure.topology import merge
+
+        return merge(self.drivetrain.graph(), self.engaged)
+
+    @cached_property
+    def system(self) -> ReducedSystem:
+        from .structure.assembly import reduce
+
+        return reduce(self.drivetrain.full, self.topology)
+
+    @property
+    def M(self) -> np.ndarray:
+        return _frozen(self.system.M)
+
+    @property
+    def C(self) -> np.ndarray:
+        return _frozen(self.system.C)
+
+    @property
+    def K(self) -> np.ndarray:
+        return _frozen(self.system.K)
+
+    @property
+    def T(self) -> np.ndarray:
+        return _frozen(self.system.T)
+
+    @property
+    def coordinates(self) -> tuple[str, ...]:
+        return self.system.coordinates
+
+    @property
+    def groups(self) -> tuple[tuple[str, ...], ...]:
+        return self.system.groups
+
+    def modes(self, damped: bool = True) -> Modes:
+        """Natural frequencies, mass-normalised shapes, damping and energy shares."""
+        cache = self.__dict__.setdefault("_modes", {})
+        if damped not in cache:
+            from .analysis.modal import modes
+
+            cache[damped] = modes(self.drivetrain.full, self.system, damped=damped)
+        return cache[damped]
