@@ -17,6 +17,7 @@ import scipy.linalg
 import yaml
 
 import plantrain as pt
+import plantrain.analysis.damped as damped
 import plantrain.analysis.linalg as la
 import plantrain.analysis.modal as pm
 from plantrain import structure
@@ -371,7 +372,7 @@ def test_psd_factor_rank_ignores_diagonal_scaling():
 
 def test_unpaired_roots_give_null_ratios_and_a_warning(tmp_path, capsys, monkeypatch):
     """If no pair is found, frequencies still come, ζ is null in JSON, '-' in the table."""
-    monkeypatch.setattr(pm, "_assign", lambda roots, w, rigid: [None] * (len(w) - rigid))
+    monkeypatch.setattr(damped, "_assign", lambda roots, w, rigid: [None] * (len(w) - rigid))
     path = write(tmp_path, minimal_yaml())
     code, d, err = run_modal(capsys, path, "B_ring")
     assert code == 0

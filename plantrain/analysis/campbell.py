@@ -1,18 +1,24 @@
-"""Campbell diagram of one gear: mesh frequencies against natural frequencies.
+"""Campbell diagram data: mesh frequencies against natural frequencies, per gear.
 
 A planetary set's mesh frequency is Z_r·|ω_r − ω_c| = Z_s·|ω_s − ω_c| (per second, /2π for
-Hz), the same for every mesh of the set; a fixed-axis pair's is Z_a·|ω_a|. In a drive state every speed is a fixed multiple of
-the input speed (the rigid view), so each mesh order is a straight line through the origin
-against input speed and crosses each natural frequency at one speed per harmonic.
+Hz), the same for every mesh of the set; a fixed-axis pair's is Z_a·|ω_a|. In a drive state
+every speed is a fixed multiple of the input speed (the rigid view), so each mesh order is a
+straight line through the origin against input speed and crosses each natural frequency at
+one speed per harmonic. Everything here is data (:func:`campbell`); drawing it is the output
+layer's job (``plot_campbell`` below is on its way there).
 """
 
 from __future__ import annotations
 
 import math
+import os
+from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
-from ..structure.graph import MeshEdge
-from .kinematics import StateResult
+if TYPE_CHECKING:
+    from ..structure.graph import MeshEdge
+    from .kinematics import StateResult
 
 
 @dataclass(frozen=True)
@@ -28,6 +34,8 @@ class MeshOrder:
 
 @dataclass(frozen=True)
 class Crossing:
+    """One mesh harmonic meeting one natural frequency at an input speed."""
+
     owner: str
     harmonic: int
     mode: int  # 1-based elastic mode number
@@ -40,7 +48,16 @@ def teeth_from_radius(radius: float, module: float, pressure_angle_deg: float = 
     return max(1, round(2 * radius / (module * math.cos(math.radians(pressure_angle_deg)))))
 
 
-def mesh_orders(meshes: list[MeshEdge], state: StateResult, module: float) -> list[MeshOrder]:
+def _teeth(m: MeshEdge, module: float) -> int:
+    """Gear a's tooth count: given, or derived from its base radius with ``module``."""
+    if m.teeth_a is not None:
+        return m.teeth_a
+    if m.r_a is None:
+        raise ValueError(f"mesh '{m.id}' has neither tooth counts nor radii")
+    return teeth_from_radius(m.r_a, module)
+
+
+def mesh_orders(meshes: Sequence[MeshEdge], state: StateResult, module: float) -> list[MeshOrder]:
     """The mesh order of each planetary set and fixed-axis pair.
 
     Meshing gears share their tooth-passing rate, so every mesh of one planetary set (a
@@ -56,7 +73,7 @@ def mesh_orders(meshes: list[MeshEdge], state: StateResult, module: float) -> li
         if wa is None or wc is None:
             continue  # an idle member: no fixed mesh frequency
         derived = m.teeth_a is None
-        z = m.teeth_a if not derived else teeth_from_radius(m.r_a, module)
+        z = _teeth(m, module)
         order = z * abs(wa - wc)
         if order <= 1e-9:
             continue  # the set turns as a block: no tooth engages
@@ -70,14 +87,14 @@ def mesh_orders(meshes: list[MeshEdge], state: StateResult, module: float) -> li
 
 
 def crossings(
-    orders: list[MeshOrder],
-    frequencies_hz: list[float],
+    orders: Sequence[MeshOrder],
+    frequencies_hz: Sequence[float],
     speed_range_rpm: tuple[float, float],
     harmonics: int = 3,
 ) -> list[Crossing]:
     """Input speeds where a mesh harmonic meets a natural frequency, inside the range."""
     lo, hi = speed_range_rpm
-    out = []
+    out: list[Crossing] = []
     for o in orders:
         if o.order <= 0:
             continue
@@ -89,6 +106,47 @@ def crossings(
     return sorted(out, key=lambda c: c.speed_rpm)
 
 
+@dataclass(frozen=True)
+class CampbellGear:
+    """One gear's part of a Campbell diagram."""
+
+    gear: str
+    engaged: tuple[str, ...]
+    ratio: float | None
+    frequencies_hz: tuple[float, ...]
+    orders: tuple[MeshOrder, ...]
+    crossings: tuple[Crossing, ...]
+
+
+@dataclass(frozen=True)
+class Campbell:
+    """Mesh-order lines against elastic frequencies over an input speed range [rpm]."""
+
+    speed_rpm: tuple[float, float]
+    harmonics: int
+    gears: tuple[CampbellGear, ...]
+
+
+def campbell(
+    meshes: Sequence[MeshEdge],
+    gears: Iterable[tuple[str, StateResult, Iterable[float]]],
+    speed_rpm: tuple[float, float] = (0.0, 6000.0),
+    harmonics: int = 3,
+    module: float = 1.5e-3,
+) -> Campbell:
+    """The Campbell diagram of the given gears: (name, drive state, elastic frequencies [Hz])
+    each, the frequencies from the modal analysis of that state. ``module`` [m] derives tooth
+    counts where a mesh gives only radii (20° pressure angle)."""
+    lo_hi = (float(speed_rpm[0]), float(speed_rpm[1]))
+    out = []
+    for name, state, frequencies_hz in gears:
+        freqs = tuple(float(f) for f in frequencies_hz)
+        orders = tuple(mesh_orders(meshes, state, module))
+        found = tuple(crossings(orders, freqs, lo_hi, harmonics))
+        out.append(CampbellGear(name, state.engaged, state.ratio, freqs, orders, found))
+    return Campbell(lo_hi, harmonics, tuple(out))
+
+
 def plot_campbell(
     orders: list[MeshOrder],
     frequencies_hz: list[float],
@@ -96,8 +154,9 @@ def plot_campbell(
     speed_range_rpm: tuple[float, float],
     harmonics: int,
     title: str,
-    path,
+    path: str | os.PathLike[str],
 ) -> None:
+    """The diagram of one gear as a picture file (to move to the output layer)."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -139,3 +198,16 @@ def plot_campbell(
     fig.tight_layout()
     fig.savefig(path)
     plt.close(fig)
+
+
+__all__ = [
+    "Campbell",
+    "CampbellGear",
+    "Crossing",
+    "MeshOrder",
+    "campbell",
+    "crossings",
+    "mesh_orders",
+    "plot_campbell",
+    "teeth_from_radius",
+]

@@ -3,10 +3,10 @@
 With every mesh, shaft and link rigid, a clutch state leaves the reduced coordinates free
 only along the null space of the mesh constraints A = R·T (R with tooth counts where they
 are given, so exact in integers). The motions with no element engaged (the base) are found
-once per transmission; a state's engaged elements then add one row each over those few base
-motions, so a state costs a k × d0 problem whatever the size of the transmission (with teeth,
-solved in integers for the class and the exact ratio). ``docs/kinematics.md`` defines the
-state classes:
+once per transmission (:mod:`plantrain.analysis.rigid`); a state's engaged elements then add
+one row each over those few base motions, so a state costs a k × d0 problem whatever the size
+of the transmission (with teeth, solved in integers for the class and the exact ratio).
+``docs/kinematics.md`` defines the state classes:
 
 - ``tie-up``: the input cannot turn;
 - ``output-held``: the input turns, the output is held;
@@ -16,6 +16,9 @@ state classes:
 Torques come from rigid equilibrium with a unit input torque: the constraint forces λ and
 the load torque solve Aᵀλ + τ = 0 over every body; extra engaged elements that leave λ
 non-unique make a drive statically indeterminate (the minimum-norm λ is reported).
+
+The gear table lives in :mod:`plantrain.analysis.gears` and the rigid model in
+:mod:`plantrain.analysis.rigid`; their names are importable from here too.
 """
 
 from __future__ import annotations
@@ -24,18 +27,15 @@ import math
 from collections.abc import Iterable
 from dataclasses import dataclass, field
 from fractions import Fraction
-from typing import Literal
+from typing import Literal, TypedDict
 
 import networkx as nx
 import numpy as np
-import scipy.sparse
-import scipy.sparse.linalg
 
 from ..config.schema import GROUND, Transmission
-from ..structure.assembly import incidence_matrix, mesh_row
-from ..structure.graph import MeshEdge, coordinates_of, edges_of
-from ..structure.topology import _check_engaged, element_ids, merge, states
-from .linalg import null_space
+from ..structure.topology import _check_engaged, element_ids, states
+from .gears import Gear, GearTable, Shift, gear_table
+from .rigid import RigidModel, rigid_model
 
 Kind = Literal["drive", "neutral", "tie-up", "output-held"]
 _TOL = 1e-9
@@ -70,242 +70,19 @@ class StateResult:
         return self.kind == "drive"
 
 
-# ------------------------------------------------------------------------- rigid model
-#
-# A clutch state's motions are the base motions (links and rigid shafts merged, mesh
-# constraints imposed), restricted by its engaged elements: θ_a = θ_b for a clutch, θ = 0 for
-# a brake. The base is the same for every state, so its null space is found once; a state
-# then needs only the null space of its k element rows over the d0 base motions (k × d0),
-# in floats for the classes and speeds, in fractions for the exact ratio. The equilibrium
-# splits the same way (see _equilibrium). docs/kinematics.md, "Cost", says what this buys.
+class _Torques(TypedDict):
+    """The equilibrium's part of a drive's :class:`StateResult`."""
+
+    output_torque: float
+    reactions: dict[str, float]
+    housing_torque: float
+    shaft_torques: dict[str, float]
+    mesh_forces: dict[str, float | None]
+    indeterminate: bool
+    redundancy: int
 
 
-@dataclass(frozen=True)
-class _Element:
-    id: str
-    kind: str  # "clutch" or "brake"
-    a: str
-    b: str  # GROUND for a brake
-
-
-@dataclass(frozen=True)
-class RigidModel:
-    """What the rigid view needs from a graph, computed once for all its states."""
-
-    graph: nx.MultiGraph
-    full: tuple[str, ...]
-    input: str
-    output: str
-    meshes: tuple[MeshEdge, ...]
-    kin_rows: np.ndarray  # mesh rows with teeth where given (for speeds)
-    force_rows: np.ndarray  # mesh rows with radii (for forces), or teeth if no radii
-    has_radii: bool
-    exact: bool  # every mesh has tooth counts
-    shaft_rows: np.ndarray
-    shaft_ids: tuple[str, ...]
-    element_ids: tuple[str, ...]  # clutches, then brakes, in file order
-    elements: dict[str, _Element]
-    # the base: links and rigid shafts merged, no element engaged
-    group_of: dict[str, int]  # base coordinate of each full one; -1 where the base holds it
-    base_dof: int  # d0
-    basis: np.ndarray  # (n0 + 1) × d0, orthonormal base motions; last row 0 (index -1: held)
-    element_rows: dict[str, np.ndarray]  # the d0-row each engaged element adds
-    # with teeth: each element's row in integers (scaled: a row's scale does not change what
-    # it constrains), and the input's and output's as (integers, the factor they carry)
-    exact_rows: dict[str, list[int]] | None
-    exact_io: tuple[tuple[list[int], Fraction], tuple[list[int], Fraction]] | None
-    # the equilibrium: base rows A_b = [mesh forces; shafts; links] over the full coordinates
-    motion: np.ndarray  # nf × d0, orthonormal basis of the base motions (null space of A_b)
-    unit_solutions: dict[str, np.ndarray]  # body -> λ_b with A_bᵀλ_b = e_body − P·P[body]ᵀ
-    base_row_sums: np.ndarray
-    base_redundancy: int  # rows of A_b beyond its rank
-
-
-def rigid_model(g: nx.MultiGraph) -> RigidModel:
-    """The rigid view's model of a graph: its rows and the base motions, once for all states."""
-    names = coordinates_of(g)
-    index = {n: i for i, n in enumerate(names)}
-    meshes = tuple(edges_of(g, "mesh"))
-    has_radii = all(m.r_a is not None and m.r_b is not None for m in meshes)
-    kin = np.array([mesh_row(m, index, len(names), radii=False) for m in meshes])
-    kin = kin.reshape(len(meshes), len(names))
-    force = (
-        np.array([mesh_row(m, index, len(names), radii=True) for m in meshes]).reshape(kin.shape)
-        if has_radii
-        else kin
-    )
-    exact = all(m.teeth_a is not None and m.teeth_b is not None for m in meshes)
-    shafts = edges_of(g, "shaft")
-    links = edges_of(g, "link")
-    elements = {
-        e.id: _Element(e.id, kind, e.a, e.b)
-        for kind in ("clutch", "brake")
-        for e in edges_of(g, kind)
-    }
-
-    base = merge(g, (), rigid_shafts=True)
-    n0 = len(base.coordinates)
-    group_of = {name: base.index.get(name, -1) for name in names}
-    group_of[GROUND] = -1
-    if exact:
-        expr, d0 = _exact_base(meshes, group_of, n0)
-        B = np.array([[float(expr[c].get(f, 0)) for f in range(d0)] for c in range(n0)])
-        basis = _orthonormal(B.reshape(n0, d0))
-    else:
-        basis = null_space(kin @ base.T, n0)
-        d0 = basis.shape[1]
-    basis = np.vstack([basis, np.zeros((1, d0))])
-
-    def row(body: str) -> np.ndarray:
-        return basis[group_of[body]]
-
-    def exact_row(body: str) -> list[Fraction]:
-        c = group_of[body]
-        return [Fraction(0)] * d0 if c < 0 else [Fraction(expr[c].get(f, 0)) for f in range(d0)]
-
-    element_rows = {e.id: row(e.a) - row(e.b) for e in elements.values()}
-    exact_rows = exact_io = None
-    if exact:
-        exact_rows = {
-            e.id: _integers([x - y for x, y in zip(exact_row(e.a), exact_row(e.b))])[0]
-            for e in elements.values()
-        }
-        exact_io = (
-            _integers(exact_row(g.graph["input"])),
-            _integers(exact_row(g.graph["output"])),
-        )
-
-    # equilibrium: A_b over the full coordinates; its null space is the base motion space
-    A_b = np.vstack([force, incidence_matrix(shafts, names), incidence_matrix(links, names)])
-    motion = _orthonormal(basis[[group_of[n] for n in names]])
-    bodies = {g.graph["input"], g.graph["output"]}
-    bodies |= {x for e in elements.values() for x in (e.a, e.b)}
-    bodies.discard(GROUND)
-    unit = _unit_solutions(A_b, motion, [index[b] for b in sorted(bodies)])
-    return RigidModel(
-        graph=g,
-        full=tuple(names),
-        input=g.graph["input"],
-        output=g.graph["output"],
-        meshes=meshes,
-        kin_rows=kin,
-        force_rows=force,
-        has_radii=has_radii,
-        exact=exact,
-        shaft_rows=A_b[len(meshes) : len(meshes) + len(shafts)],
-        shaft_ids=tuple(s.id for s in shafts),
-        element_ids=tuple(elements),
-        elements=elements,
-        group_of=group_of,
-        base_dof=d0,
-        basis=basis,
-        element_rows=element_rows,
-        exact_rows=exact_rows,
-        exact_io=exact_io,
-        motion=motion,
-        unit_solutions=dict(zip(sorted(bodies), unit.T)),
-        base_row_sums=A_b.sum(axis=1),
-        base_redundancy=int(A_b.shape[0] - (len(names) - d0)),
-    )
-
-
-def _exact_base(
-    meshes: tuple[MeshEdge, ...], group_of: dict[str, int], n0: int
-) -> tuple[list[dict[int, Fraction]], int]:
-    """Every base coordinate as a combination of d0 free ones, exactly: (rows, d0).
-
-    The tooth-count rows are sparse (three entries), and so are the rows of the reduced echelon
-    form of a transmission (at most d0 + 1 entries each), so a sparse elimination that picks
-    short rows and rare columns first (Markowitz) costs little where the dense one, 400 × 400
-    in fractions for 200 sets, takes minutes.
-    """
-    active: dict[int, dict[int, Fraction]] = {}
-    for k, m in enumerate(meshes):
-        r: dict[int, Fraction] = {}
-        terms = [(m.gear_a, m.teeth_a), (m.gear_b, m.sign * m.teeth_b)]
-        if m.carrier is not None:
-            terms.append((m.carrier, -(m.teeth_a + m.sign * m.teeth_b)))
-        for body, coef in terms:
-            c = group_of[body]
-            if c >= 0:
-                r[c] = r.get(c, 0) + Fraction(coef)
-        r = {c: v for c, v in r.items() if v != 0}
-        if r:
-            active[k] = r
-    rows_of: dict[int, set[int]] = {}
-    for k, r in active.items():
-        for c in r:
-            rows_of.setdefault(c, set()).add(k)
-    pivots: list[tuple[int, dict[int, Fraction]]] = []
-    while active:
-        k = min(active, key=lambda k: (len(active[k]), k))
-        r = active.pop(k)
-        for c in r:
-            rows_of[c].discard(k)
-        p = min(r, key=lambda c: (len(rows_of[c]), c))
-        inv = 1 / r[p]
-        r = {c: v * inv for c, v in r.items()}
-        for other in sorted(rows_of[p]):
-            o = active[other]
-            f = o[p]
-            for c, v in r.items():
-                nv = o.get(c, 0) - f * v
-                if nv != 0:
-                    if c not in o:
-                        rows_of[c].add(other)
-                    o[c] = nv
-                elif c in o:
-                    del o[c]
-                    rows_of[c].discard(other)
-            if not o:
-                del active[other]
-        pivots.append((p, r))
-    pivot_cols = {p for p, _ in pivots}
-    free = [c for c in range(n0) if c not in pivot_cols]
-    expr: list[dict[int, Fraction]] = [{} for _ in range(n0)]
-    for f, c in enumerate(free):
-        expr[c] = {f: Fraction(1)}
-    # a pivot row holds its pivot, free columns and columns pivoted after it
-    for p, r in reversed(pivots):
-        e: dict[int, Fraction] = {}
-        for c, v in r.items():
-            if c != p:
-                for f, w in expr[c].items():
-                    e[f] = e.get(f, 0) - v * w
-        expr[p] = {f: w for f, w in e.items() if w != 0}
-    return expr, len(free)
-
-
-def _orthonormal(B: np.ndarray) -> np.ndarray:
-    """An orthonormal basis of the columns of B (independent columns), by QR."""
-    if B.shape[1] == 0:
-        return np.zeros(B.shape)
-    scale = np.abs(B).max(axis=0)
-    q, _ = np.linalg.qr(B / np.where(scale > 0, scale, 1.0))
-    return q
-
-
-def _unit_solutions(A_b: np.ndarray, P: np.ndarray, cols: list[int]) -> np.ndarray:
-    """pinv(A_bᵀ)·e_j for the columns j: the base constraint forces that balance a unit torque
-    on body j less its part along the base motions P (which no base constraint can take).
-
-    Without redundant base rows [A_bᵀ | P] is square and regular, and one sparse LU gives them;
-    with redundant rows, a dense least-squares solve gives the minimum-norm ones.
-    """
-    nf, m_b = A_b.shape[1], A_b.shape[0]
-    rhs = np.zeros((nf, len(cols)))
-    rhs[cols, range(len(cols))] = 1.0
-    if not cols:
-        return np.zeros((m_b, 0))
-    if m_b + P.shape[1] == nf:
-        S = scipy.sparse.hstack(
-            [scipy.sparse.csc_matrix(A_b.T), scipy.sparse.csc_matrix(P)], format="csc"
-        )
-        try:
-            return scipy.sparse.linalg.splu(S).solve(rhs)[:m_b]
-        except RuntimeError:  # singular in floats after all: the dense way below
-            pass
-    return np.linalg.lstsq(A_b.T, rhs, rcond=None)[0]
+# ------------------------------------------------------------------------- classes
 
 
 def _proportional(row: np.ndarray, ref: np.ndarray) -> float | None:
@@ -331,17 +108,6 @@ def _held(rm: RigidModel, engaged: tuple[str, ...]) -> set[int]:
         if ra != rb:
             parent[max(ra, rb)] = min(ra, rb)  # -1 leads: ground's group
     return {x for x in parent if find(x) == -1}
-
-
-def _integers(row: list[Fraction]) -> tuple[list[int], Fraction]:
-    """(integers, α) with integers = α·row, the smallest such."""
-    den = math.lcm(*(x.denominator for x in row)) if row else 1
-    ints = [int(x * den) for x in row]
-    g = math.gcd(*ints) if ints else 0
-    if g > 1:
-        ints = [x // g for x in ints]
-        return ints, Fraction(den, g)
-    return ints, Fraction(den)
 
 
 def _reduce(r: list[int], echelon: list[tuple[int, list[int]]]) -> tuple[list[int], int, int]:
@@ -373,7 +139,8 @@ def _exact_class(rm: RigidModel, engaged: tuple[str, ...]) -> tuple[Kind, int, F
     engaged rows E. The input cannot turn if its reduced row is zero; the output likewise; it
     follows the input, ω_out = μ·ω_in, if its reduced row is μ times the input's.
     """
-    assert rm.exact_rows is not None and rm.exact_io is not None
+    if rm.exact_rows is None or rm.exact_io is None:
+        raise ValueError("the exact class needs tooth counts on every mesh")
     echelon: list[tuple[int, list[int]]] = []
     for e in engaged:
         r, _, _ = _reduce(rm.exact_rows[e], echelon)
@@ -396,43 +163,77 @@ def _exact_class(rm: RigidModel, engaged: tuple[str, ...]) -> tuple[Kind, int, F
     return "drive", dof, ratio
 
 
+def _float_class(
+    rm: RigidModel, engaged: tuple[str, ...], sv: np.ndarray, Vt: np.ndarray, held: set[int]
+) -> tuple[Kind, int, float | None, np.ndarray, np.ndarray]:
+    """(kind, dof, ratio, K, n_in) from floating null spaces, with the tolerance ``_TOL``.
+
+    K is an orthonormal basis of the state's motions over the base ones, n_in the input's row
+    on it. E's rows are differences of rows of an orthonormal basis: of order one, so the rank
+    tolerance is absolute (a relative one would count rounding noise as rank).
+    """
+    d0 = rm.base_dof
+    g_in, g_out = rm.group_of[rm.input], rm.group_of[rm.output]
+    dof = d0 - int((sv > _TOL).sum())
+    K = Vt[d0 - dof :].T
+    n_in = rm.basis[g_in] @ K
+    if g_in in held or dof == 0 or np.linalg.norm(n_in) <= _TOL:
+        return "tie-up", dof, None, K, n_in
+    n_out = rm.basis[g_out] @ K
+    if g_out in held or np.linalg.norm(n_out) <= _TOL:
+        return "output-held", dof, None, K, n_in
+    mu_out = _proportional(n_out, n_in)
+    if mu_out is None or abs(mu_out) <= _TOL:
+        return "neutral", dof, None, K, n_in
+    return "drive", dof, 1.0 / mu_out, K, n_in
+
+
 def analyse_state(rm: RigidModel, engaged: Iterable[str] = ()) -> StateResult:
     """Classify one clutch state and, for a drive, give its ratio, speeds and torques.
 
     With tooth counts everywhere the class, dof and ratio are exact; otherwise they follow
     from floating null spaces with the tolerance ``_TOL`` on rows of orthonormal bases.
     """
-    engaged = _check_engaged(rm.graph, engaged, rm.element_ids)
+    on = _check_engaged(rm.graph, engaged, rm.element_ids)
     d0 = rm.base_dof
+    exact: Fraction | None = None
     if rm.exact:
-        kind, dof, exact = _exact_class(rm, engaged)
+        kind, dof, exact = _exact_class(rm, on)
         if kind != "drive":
-            return StateResult(engaged, kind, dof)
-    E = np.array([rm.element_rows[e] for e in engaged]).reshape(len(engaged), d0)
+            return StateResult(on, kind, dof)
+    E = np.array([rm.element_rows[e] for e in on]).reshape(len(on), d0)
     _, sv, Vt = np.linalg.svd(E)  # Vt is d0 × d0 even for no rows
-    held = _held(rm, engaged)
-    g_in, g_out = rm.group_of[rm.input], rm.group_of[rm.output]
-    if rm.exact:
+    held = _held(rm, on)
+    if exact is not None:
         K = Vt[d0 - dof :].T
-        n_in = rm.basis[g_in] @ K
+        n_in = rm.basis[rm.group_of[rm.input]] @ K
         ratio = float(exact)
     else:
-        # E's rows are differences of rows of an orthonormal basis: of order one, so the
-        # rank tolerance is absolute (a relative one would count rounding noise as rank)
-        dof = d0 - int((sv > _TOL).sum())
-        K = Vt[d0 - dof :].T
-        n_in = rm.basis[g_in] @ K
-        if g_in in held or dof == 0 or np.linalg.norm(n_in) <= _TOL:
-            return StateResult(engaged, "tie-up", dof)
-        n_out = rm.basis[g_out] @ K
-        if g_out in held or np.linalg.norm(n_out) <= _TOL:
-            return StateResult(engaged, "output-held", dof)
-        mu_out = _proportional(n_out, n_in)
-        if mu_out is None or abs(mu_out) <= _TOL:
-            return StateResult(engaged, "neutral", dof)
-        ratio, exact = 1.0 / mu_out, None
+        kind, dof, float_ratio, K, n_in = _float_class(rm, on, sv, Vt, held)
+        if float_ratio is None:
+            return StateResult(on, kind, dof)
+        ratio = float_ratio
+    speeds, idle = _speeds(rm, K, n_in, held)
+    return StateResult(
+        on,
+        "drive",
+        dof,
+        ratio=ratio,
+        ratio_exact=exact,
+        idle=idle,
+        speeds=speeds,
+        slips=_slips(rm, on, speeds),
+        **_equilibrium(rm, on),
+    )
 
-    # a drive: speeds of everything the input determines
+
+# ------------------------------------------------------------------------- a drive
+
+
+def _speeds(
+    rm: RigidModel, K: np.ndarray, n_in: np.ndarray, held: set[int]
+) -> tuple[dict[str, float | None], tuple[str, ...]]:
+    """Every body's speed relative to the input (held 0, idle None), and the idle bodies."""
     groups = np.array([rm.group_of[name] for name in rm.full])
     rows = rm.basis[groups] @ K
     mus = rows @ n_in / float(n_in @ n_in)
@@ -447,7 +248,13 @@ def analyse_state(rm: RigidModel, engaged: Iterable[str] = ()) -> StateResult:
         else:
             speeds[name] = None
             idle.append(name)
+    return speeds, tuple(idle)
 
+
+def _slips(
+    rm: RigidModel, engaged: tuple[str, ...], speeds: dict[str, float | None]
+) -> dict[str, float | None]:
+    """The slip speed of every open element: ω_a − ω_b for a clutch, ω_body for a brake."""
     on = set(engaged)
     slips: dict[str, float | None] = {}
     for e in rm.elements.values():
@@ -458,22 +265,10 @@ def analyse_state(rm: RigidModel, engaged: Iterable[str] = ()) -> StateResult:
             slips[e.id] = None if wa is None or wb is None else wa - wb
         else:
             slips[e.id] = speeds[e.a]
-
-    torque = _equilibrium(rm, engaged)
-    return StateResult(
-        engaged,
-        "drive",
-        dof,
-        ratio=ratio,
-        ratio_exact=exact,
-        idle=tuple(idle),
-        speeds=speeds,
-        slips=slips,
-        **torque,
-    )
+    return slips
 
 
-def _equilibrium(rm: RigidModel, engaged: tuple[str, ...]) -> dict:
+def _equilibrium(rm: RigidModel, engaged: tuple[str, ...]) -> _Torques:
     """Constraint forces for a unit input torque: [A_bᵀ | Jᵀ | e_out]·[λ_b; λ_J; τ] = −e_in.
 
     A_b are the base rows (mesh forces, shafts, links), J the engaged elements' rows. With P an
@@ -530,6 +325,9 @@ def _equilibrium(rm: RigidModel, engaged: tuple[str, ...]) -> dict:
     }
 
 
+# ------------------------------------------------------------------------- every state
+
+
 def analyse_all(g: nx.MultiGraph, only: Iterable[Iterable[str]] | None = None) -> list[StateResult]:
     """Every clutch state (or the given ones), analysed."""
     rm = rigid_model(g)
@@ -553,95 +351,11 @@ def state_count(source: nx.MultiGraph | Transmission) -> int:
     return 2 ** len(element_ids(source))
 
 
-# ------------------------------------------------------------------------- gear table
-
-
-@dataclass(frozen=True)
-class Gear:
-    """One ratio of the transmission and the clutch states that give it."""
-
-    name: str  # "1", "2", ... forward; "R1", "R2", ... reverse
-    ratio: float
-    ratio_exact: Fraction | None
-    states: tuple[tuple[str, ...], ...]
-    step: float | None  # ratio of the previous gear over this one
-
-
-@dataclass(frozen=True)
-class Shift:
-    """Two gears one element apart: release one, apply another (a clutch-to-clutch shift)."""
-
-    from_gear: str
-    to_gear: str
-    release: str
-    apply: str
-    from_state: tuple[str, ...]
-    to_state: tuple[str, ...]
-
-
-@dataclass(frozen=True)
-class GearTable:
-    forward: tuple[Gear, ...]
-    reverse: tuple[Gear, ...]
-    spread: float | None
-    shifts: tuple[Shift, ...]
-
-
-def gear_table(results: list[StateResult], rtol: float = 1e-9) -> GearTable:
-    """Statically determinate drive states grouped by ratio: gear 1 the largest forward."""
-    drives = [r for r in results if r.is_drive and not r.indeterminate]
-
-    def group(rs: list[StateResult], prefix: str) -> list[Gear]:
-        rs = sorted(rs, key=lambda r: -abs(r.ratio))
-        gears: list[list[StateResult]] = []
-        for r in rs:
-            if gears and abs(r.ratio - gears[-1][0].ratio) <= rtol * abs(r.ratio):
-                gears[-1].append(r)
-            else:
-                gears.append([r])
-        out = []
-        for k, grp in enumerate(gears):
-            ratio = grp[0].ratio
-            step = None if k == 0 else gears[k - 1][0].ratio / ratio
-            out.append(
-                Gear(
-                    f"{prefix}{k + 1}",
-                    ratio,
-                    grp[0].ratio_exact,
-                    tuple(r.engaged for r in grp),
-                    step,
-                )
-            )
-        return out
-
-    forward = group([r for r in drives if r.ratio > 0], "")
-    reverse = group([r for r in drives if r.ratio < 0], "R")
-    spread = forward[0].ratio / forward[-1].ratio if forward else None
-    name_of = {s: gear.name for gear in (*forward, *reverse) for s in gear.states}
-    shifts = []
-    sts = list(name_of)
-    for a_idx, a in enumerate(sts):
-        for b in sts[a_idx + 1 :]:
-            sa, sb = set(a), set(b)
-            if len(sa) == len(sb) and len(sa - sb) == 1 and name_of[a] != name_of[b]:
-                (rel,), (app,) = sa - sb, sb - sa
-                first, second = (
-                    (a, b) if _gear_order(name_of[a]) < _gear_order(name_of[b]) else (b, a)
-                )
-                rel, app = (rel, app) if first == a else (app, rel)
-                shifts.append(Shift(name_of[first], name_of[second], rel, app, first, second))
-    shifts.sort(key=lambda s: (_gear_order(s.from_gear), _gear_order(s.to_gear), s.from_state))
-    return GearTable(tuple(forward), tuple(reverse), spread, tuple(shifts))
-
-
-def _gear_order(name: str) -> tuple[int, int]:
-    return (1, int(name[1:])) if name.startswith("R") else (0, int(name))
-
-
 __all__ = [
     "MAX_ENUMERATED_ELEMENTS",
     "Gear",
     "GearTable",
+    "Kind",
     "RigidModel",
     "Shift",
     "StateResult",

@@ -11,6 +11,7 @@ and a clutch state reduces them with its 0/1 map T: M_r = Tᵀ·M·T, and so on.
 
 from __future__ import annotations
 
+from collections.abc import Iterable
 from dataclasses import dataclass
 from functools import cached_property
 
@@ -29,16 +30,20 @@ def mesh_row(mesh: MeshEdge, index: dict[str, int], n: int, radii: bool = True) 
     With ``radii=False`` tooth counts stand in for the radii (the rigid-view constraint is
     the same up to a factor, and exact in integers).
     """
+    ra: float | None
+    rb: float | None
     if radii:
-        if mesh.r_a is None or mesh.r_b is None:
-            raise TopologyError(
-                f"mesh '{mesh.id}' has tooth counts but no module, so no radii: "
-                f"give `module:` for '{mesh.owner}' to assemble its stiffness"
-            )
         ra, rb = mesh.r_a, mesh.r_b
     else:
         ra = mesh.teeth_a if mesh.teeth_a is not None else mesh.r_a
         rb = mesh.teeth_b if mesh.teeth_b is not None else mesh.r_b
+    if ra is None or rb is None:
+        if not radii:
+            raise TopologyError(f"mesh '{mesh.id}' has neither tooth counts nor radii")
+        raise TopologyError(
+            f"mesh '{mesh.id}' has tooth counts but no module, so no radii: "
+            f"give `module:` for '{mesh.owner}' to assemble its stiffness"
+        )
     row = np.zeros(n)
     row[index[mesh.gear_a]] += ra
     row[index[mesh.gear_b]] += mesh.sign * rb
@@ -160,6 +165,8 @@ def reduce(full: FullSystem, topology: Topology) -> ReducedSystem:
     return ReducedSystem(topology, T.T @ full.M @ T, T.T @ full.C @ T, T.T @ full.K @ T)
 
 
-def reduced_system(g: nx.MultiGraph, engaged=(), full: FullSystem | None = None) -> ReducedSystem:
+def reduced_system(
+    g: nx.MultiGraph, engaged: Iterable[str] = (), full: FullSystem | None = None
+) -> ReducedSystem:
     """Convenience: merge and reduce in one call."""
     return reduce(full if full is not None else assemble(g), merge(g, engaged))
