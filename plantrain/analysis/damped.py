@@ -204,6 +204,31 @@ def _assign(roots: list[Root], w: np.ndarray, rigid: int) -> list[tuple[complex,
     held: list[list[int]] = [[] for _ in groups]
     for sl, k in zip(slots, cols):
         held[owner[sl]].append(int(k))
+    partner = _conjugate_partners(lam)
+    _regroup_conjugates(held, partner, len(lam))
+    for g, ks in zip(groups, held):
+        if g[0] < rigid:
+            continue
+        units = [(k, partner[k]) for k in ks if lam[k].imag > 0 and partner.get(k) in ks]
+        real = sorted((k for k in ks if lam[k].imag == 0), key=lambda k: abs(lam[k]))
+        while len(real) >= 2:
+            units.append((real.pop(), real.pop(0)))
+        if not units:
+            continue
+        cost = np.array(
+            [[-np.log(max(share[i, a] + share[i, b], 1e-300)) for a, b in units] for i in g]
+        )
+        for ri, ui in zip(*linear_sum_assignment(cost)):
+            i = g[ri]
+            l1, l2 = (complex(lam[k]) for k in units[ui])
+            wp = np.sqrt(abs(l1 * l2))
+            if w[i] / 10 <= wp <= 10 * w[i]:
+                pairs[i - rigid] = (l1, l2)
+    return pairs
+
+
+def _conjugate_partners(lam: np.ndarray) -> dict[int, int]:
+    """Root index -> the index of its exact conjugate, both ways."""
     partner: dict[int, int] = {}
     for k in range(len(lam)):
         if lam[k].imag > 0:
@@ -213,8 +238,14 @@ def _assign(roots: list[Root], w: np.ndarray, rigid: int) -> list[tuple[complex,
             )
             if j is not None:
                 partner[k], partner[j] = j, k
+    return partner
+
+
+def _regroup_conjugates(held: list[list[int]], partner: dict[int, int], n_roots: int) -> None:
+    """Swap roots between the groups ``held`` (in place) until no conjugate pair is split
+    across two groups, where a root of the other group can take the partner's place."""
     where = {k: gi for gi, ks in enumerate(held) for k in ks}
-    for _ in range(len(lam) + 1):  # each swap completes one conjugate pair inside a group
+    for _ in range(n_roots + 1):  # each swap completes one conjugate pair inside a group
         bad = [
             (gi, k)
             for gi, ks in enumerate(held)
@@ -235,25 +266,6 @@ def _assign(roots: list[Root], w: np.ndarray, rigid: int) -> list[tuple[complex,
         held[gj][held[gj].index(p)] = x
         held[gi][held[gi].index(x)] = p
         where[x], where[p] = gj, gi
-    for g, ks in zip(groups, held):
-        if g[0] < rigid:
-            continue
-        units = [(k, partner[k]) for k in ks if lam[k].imag > 0 and partner.get(k) in ks]
-        real = sorted((k for k in ks if lam[k].imag == 0), key=lambda k: abs(lam[k]))
-        while len(real) >= 2:
-            units.append((real.pop(), real.pop(0)))
-        if not units:
-            continue
-        cost = np.array(
-            [[-np.log(max(share[i, a] + share[i, b], 1e-300)) for a, b in units] for i in g]
-        )
-        for ri, ui in zip(*linear_sum_assignment(cost)):
-            i = g[ri]
-            l1, l2 = (complex(lam[k]) for k in units[ui])
-            wp = np.sqrt(abs(l1 * l2))
-            if w[i] / 10 <= wp <= 10 * w[i]:
-                pairs[i - rigid] = (l1, l2)
-    return pairs
 
 
 def _pair_values(pair: tuple[complex, complex]) -> tuple[float, float]:

@@ -19,7 +19,7 @@ import numpy as np
 from ..errors import ModelError, SolverError
 from ..structure.assembly import FullSystem, ReducedSystem
 from .damped import damped_modes
-from .linalg import definite_modes, generalized_modes, null_space, rank
+from .linalg import DefiniteModes, definite_modes, generalized_modes, null_space, rank
 
 
 @dataclass(frozen=True)
@@ -113,22 +113,7 @@ def modes(full: FullSystem, system: ReducedSystem, damped: bool = True) -> Modes
     if structural and dof and n > dof:
         notes += _near_rigid_check(rows, k, m, omega, phi, dof)
     body = system.T @ phi
-    strain: dict[str, np.ndarray] = {i: np.zeros(n - dof) for i in full.mesh_ids + full.shaft_ids}
-    if structural:
-        shares = und.deflections[:, dof:] ** 2  # (√k·δ)²/ω² per row, columns of unit length
-        for j, row in enumerate(km):
-            strain[full.mesh_ids[row]] = shares[j]
-        for j, row in enumerate(ks):
-            strain[full.shaft_ids[row]] = shares[len(km) + j]
-    else:
-        total = np.maximum(omega**2, 1e-300)
-        for R, weights, ids in (
-            (full.R, full.mesh_stiffness, full.mesh_ids),
-            (full.D, full.shaft_stiffness, full.shaft_ids),
-        ):
-            defl = R @ body
-            for j, eid in enumerate(ids):
-                strain[eid] = weights[j] * defl[j] ** 2 / total
+    strain = _strain_shares(full, und, body, dof, km, ks, structural)
     kinetic = {
         name: full.inertia[i] * body[i] ** 2 for i, name in enumerate(full.coordinates)
     }  # φᵀMφ = 1, so each body's share is m·φ²
@@ -158,6 +143,39 @@ def modes(full: FullSystem, system: ReducedSystem, damped: bool = True) -> Modes
         damping_ratios=zeta,
         warnings=tuple(notes),
     )
+
+
+def _strain_shares(
+    full: FullSystem,
+    und: DefiniteModes,
+    body: np.ndarray,
+    dof: int,
+    km: np.ndarray,
+    ks: np.ndarray,
+    structural: bool,
+) -> dict[str, np.ndarray]:
+    """Each mesh's and shaft's share of every elastic mode's strain energy (0 without a spring).
+
+    From the factor's left singular vectors where K came from the spring rows; otherwise from
+    the body shapes' deflections, n·k·δ² over ω².
+    """
+    strain = {i: np.zeros(body.shape[1]) for i in full.mesh_ids + full.shaft_ids}
+    if structural:
+        shares = und.deflections[:, dof:] ** 2  # (√k·δ)²/ω² per row, columns of unit length
+        for j, row in enumerate(km):
+            strain[full.mesh_ids[row]] = shares[j]
+        for j, row in enumerate(ks):
+            strain[full.shaft_ids[row]] = shares[len(km) + j]
+        return strain
+    total = np.maximum(und.omega[dof:] ** 2, 1e-300)
+    for R, weights, ids in (
+        (full.R, full.mesh_stiffness, full.mesh_ids),
+        (full.D, full.shaft_stiffness, full.shaft_ids),
+    ):
+        defl = R @ body
+        for j, eid in enumerate(ids):
+            strain[eid] = weights[j] * defl[j] ** 2 / total
+    return strain
 
 
 def _near_rigid_check(
