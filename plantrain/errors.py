@@ -9,6 +9,25 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+#: a field path: keys and list indices from the top of the document, ``("bodies", 3, "inertia")``
+FieldPath = tuple[str | int, ...]
+
+#: where a hint names the place of another field (``Issue.cite``): "first used at {at}" reads
+#: "first used at line 12" once placed in a file, "first used at bodies[1].id" for data
+#: built in code
+AT = "{at}"
+
+
+def field_text(path: FieldPath) -> str:
+    """A field path in dotted form, e.g. ``bodies[3].inertia``."""
+    out = ""
+    for part in path:
+        if isinstance(part, int):
+            out += f"[{part}]"
+        else:
+            out += ("." if out else "") + str(part)
+    return out or "(top level)"
+
 
 def shorten(text: object, limit: int = 40) -> str:
     """A user's value as it may appear in a message: a 10 000-digit number is not echoed."""
@@ -22,25 +41,26 @@ class PlantrainError(Exception):
 
 @dataclass(frozen=True)
 class Issue:
-    """One problem found in a user's file."""
+    """One problem found in what a user wrote.
+
+    The checks make it with its field path, message and hint only; a source map then places
+    it (:meth:`plantrain.config.io.SourceMap.place`): file, line and column, at the key
+    itself when ``at_key`` (a misspelt name), and the place of the field ``cite`` written
+    where the hint says :data:`AT`."""
 
     message: str
-    path: tuple[str | int, ...] = ()
+    path: FieldPath = ()
     file: str | None = None
     line: int | None = None
     column: int | None = None
     hint: str | None = None
+    at_key: bool = False
+    cite: FieldPath | None = None
 
     @property
     def field(self) -> str:
         """The field path in dotted form, e.g. ``bodies[3].inertia``."""
-        out = ""
-        for part in self.path:
-            if isinstance(part, int):
-                out += f"[{part}]"
-            else:
-                out += ("." if out else "") + str(part)
-        return out or "(top level)"
+        return field_text(self.path)
 
     def format(self) -> str:
         where = self.file or "<input>"

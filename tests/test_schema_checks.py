@@ -15,9 +15,11 @@ import plantrain as pt
 from plantrain.config import presets
 from plantrain.config.io import load_yaml
 from plantrain.config.loading import loads
+from plantrain.config.messages import did_you_mean
 from plantrain.config.scenario import parse_scenario
-from plantrain.config.schema import Transmission
-from plantrain.structure.graph import build_graph
+from plantrain.config.schema import Transmission, validate
+from plantrain.structure.assembly import assemble
+from plantrain.structure.graph import build_graph, edges_of, element_edges
 
 DATA = Path(__file__).parent / "data"
 ROOT = Path(__file__).resolve().parents[1]
@@ -733,3 +735,101 @@ def test_bad_id_is_said_plainly():
 def test_bad_mapping_key_points_at_the_key():
     [issue] = scenario_issues("elements:\n  1bad: {model: ideal}\n")
     assert (issue.field, issue.line, issue.column) == ("elements.1bad", 5, 3)
+
+
+# ---------------------------------------------------------------- data built in code
+
+
+def minimal_data() -> dict:
+    """The minimal transmission as the plain mapping a program would build."""
+    data, _ = load_yaml(MINIMAL)
+    return data
+
+
+def test_a_dict_gets_the_checks_of_a_file():
+    t = validate(minimal_data())
+    assert t.source == "<dict>" and t.warnings == []
+    same = loads(MINIMAL)
+    assert t.model_dump() == same.model_dump()
+    assert build_graph(t).graph["order"] == build_graph(same).graph["order"]
+
+
+def test_unknown_body_in_a_dict_is_a_config_error_naming_the_field():
+    data = minimal_data()
+    data["clutches"] = [{"id": "C1", "between": ["sun1", "rng1"]}]
+    with pytest.raises(pt.ConfigError) as info:
+        validate(data, "my model")
+    [issue] = info.value.issues
+    assert issue.path == ("clutches", 0, "between", 1)
+    assert issue.field == "clutches[0].between[1]"
+    assert (issue.file, issue.line, issue.column) == ("my model", None, None)
+    assert issue.message == "unknown body 'rng1'"
+    assert issue.hint.startswith("did you mean 'ring1'")
+    assert str(info.value).startswith("my model: clutches[0].between[1]: unknown body 'rng1'")
+
+
+def test_field_types_of_a_dict_are_named_by_path():
+    data = minimal_data()
+    data["bodies"][1]["inertia"] = -1.0
+    with pytest.raises(pt.ConfigError) as info:
+        validate(data)
+    [issue] = info.value.issues
+    assert (issue.path, issue.file, issue.line) == (("bodies", 1, "inertia"), "<dict>", None)
+    with pytest.raises(pt.ConfigError) as info:
+        validate(["not", "a", "mapping"])
+    assert info.value.issues[0].message == "a transmission file is a mapping of fields"
+
+
+def test_a_cited_place_is_the_field_path_without_a_file():
+    data = minimal_data()
+    data["bodies"].append({"id": "planet1", "kind": "other", "inertia": 1.0})
+    with pytest.raises(pt.ConfigError) as info:
+        validate(data)
+    issue = info.value.issues[0]
+    assert issue.path == ("bodies", 4, "id")
+    assert issue.hint.startswith("first used at bodies[1].id (bodies);")
+
+
+def test_a_transmission_built_unchecked_is_refused_by_the_graph_not_a_key_error():
+    """Transmission(...) checks field types only; the graph stage runs the other checks
+    (once) instead of failing with KeyError: 'inertia' in the assembly."""
+    data = minimal_data()
+    data["brakes"] = [{"id": "B_ring", "body": "ring9"}]
+    t = Transmission(**data)
+    with pytest.raises(pt.ConfigError) as info:
+        assemble(build_graph(t))
+    assert info.value.issues[0].path == ("brakes", 0, "body")
+    assert info.value.issues[0].message == "unknown body 'ring9'"
+    fine = Transmission(**minimal_data())
+    assert assemble(build_graph(fine)).M.shape == (4, 4)
+    assert fine.warnings == []
+
+
+def test_element_order_and_mesh_ids_are_those_of_the_graph():
+    text = edit(
+        (BRAKES, "clutches:\n  - {id: C_sr, between: [sun1, ring1]}\n" + BRAKES),
+        (LAST_BODY, TWO_MORE),
+        (SET1_END, SET1_END + second_set("set2", "sun2", "planet1", "ring2")),
+    )
+    t = loads(text.replace("between: [sun1, ring1]}", "between: [sun2, ring1]}"))
+    assert t.element_ids == ["C_sr", "B_ring"] == [e.id for e in t.elements]
+    assert t.mesh_ids == [
+        "set1.sun_planet",
+        "set1.ring_planet",
+        "set2.sun_planet",
+        "set2.ring_planet",
+    ]
+    assert [m.id for m in edges_of(build_graph(t), "mesh")] == t.mesh_ids
+    assert [e.id for e in element_edges(build_graph(t))] == t.element_ids
+    individual = [m.id for m in edges_of(build_graph(t, planets="individual"), "mesh")]
+    assert individual[:3] == ["set1.sun_planet.1", "set1.sun_planet.2", "set1.sun_planet.3"]
+    assert len(individual) == 12
+
+
+def test_one_did_you_mean_hint():
+    assert did_you_mean("rng1", ["ring1", "carrier1"]) == "did you mean 'ring1'?"
+    assert did_you_mean("x", ["ring1"], otherwise="elements: ring1") == "elements: ring1"
+    assert did_you_mean("evmst", ["ev-mst"], "presets: ev-mst") == (
+        "did you mean 'ev-mst'? presets: ev-mst"
+    )
+    assert did_you_mean("x", ["ring1"]) is None

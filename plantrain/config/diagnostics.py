@@ -1,17 +1,17 @@
 """Physical oddities of a transmission worth a warning that do not stop the analysis: input or
 output held, twin elements, loose bodies, kinds against roles, backlash, teeth without a
-module, a ring that does not fit."""
+module, a ring that does not fit. Like the checks, they read only the transmission and name
+each field path; a source map places them."""
 
 from __future__ import annotations
 
 import math
 
 from ..errors import Issue, shorten
-from .io import SourceMap
+from .naming import meshes
 from .schema import (
     GROUND,
-    Geared,
-    Mesh,
+    GearPair,
     PlanetarySet,
     Transmission,
     Where,
@@ -44,7 +44,7 @@ def _link_groups(t: Transmission) -> dict[str, str]:
     return {b: find(b) for b in parent}
 
 
-def _ground_warnings(t: Transmission, smap: SourceMap) -> list[Issue]:
+def _ground_warnings(t: Transmission) -> list[Issue]:
     """The input or output held: by a link always (it never turns), by a brake when that
     brake is engaged (no gear has a ratio then). A shaft to ground is a spring, the way a
     fixed load or a test rig is modelled, and is not warned."""
@@ -56,10 +56,10 @@ def _ground_warnings(t: Transmission, smap: SourceMap) -> list[Issue]:
             continue
         i = next(k for k, lk in enumerate(t.links) if GROUND in lk.between)
         warnings.append(
-            smap.issue(
+            Issue(
                 f"the {end} '{shorten(body)}' is linked to ground: it can never turn",
                 ("links", i, "between"),
-                "a link is always rigid, so no clutch state has a ratio; hold it by a brake "
+                hint="a link is always rigid, so no clutch state has a ratio; hold it by a brake "
                 f"if it is held only sometimes, else check `{end}` and the links",
             )
         )
@@ -80,16 +80,16 @@ def _ground_warnings(t: Transmission, smap: SourceMap) -> list[Issue]:
                     "check the body (a brake usually holds a ring, sun or carrier)"
                 )
             warnings.append(
-                smap.issue(
+                Issue(
                     f"brake '{shorten(br.id)}' holds the {end} '{shorten(body)}'{via}",
                     ("brakes", i, "body"),
-                    hint,
+                    hint=hint,
                 )
             )
     return warnings
 
 
-def _twin_element_warnings(t: Transmission, smap: SourceMap) -> list[Issue]:
+def _twin_element_warnings(t: Transmission) -> list[Issue]:
     """Two shift elements on one pair of bodies act as one; an element across bodies that
     links already join never changes anything. One warning per pair of bodies."""
     warnings: list[Issue] = []
@@ -109,10 +109,10 @@ def _twin_element_warnings(t: Transmission, smap: SourceMap) -> list[Issue]:
                 else f"joins '{shorten(a)}' and '{shorten(b)}', which links already join"
             )
             warnings.append(
-                smap.issue(
+                Issue(
                     f"{kind} '{shorten(eid)}' {what}: it never changes anything",
                     path,
-                    "remove the element or the link, or check its bodies",
+                    hint="remove the element or the link, or check its bodies",
                 )
             )
         else:
@@ -130,34 +130,36 @@ def _twin_element_warnings(t: Transmission, smap: SourceMap) -> list[Issue]:
             )
             extra = f"; so do {len(more)} more ({names})"
         warnings.append(
-            smap.issue(
+            Issue(
                 f"{kind} '{shorten(eid)}' {'holds' if b == GROUND else 'joins'} {bodies} as "
                 f"'{shorten(first)}' does"
                 + ("" if {a, b} == {a0, b0} else " (through links)")
                 + extra,
                 path,
-                "two elements on one pair of bodies act as one (a band and a one-way clutch "
+                hint="two elements on one pair of bodies act as one (a band and a one-way clutch "
                 "on one drum are one element here): keep one, or check the bodies",
             )
         )
     return warnings
 
 
-def _loose_body_warnings(t: Transmission, smap: SourceMap) -> list[Issue]:
+def _loose_body_warnings(t: Transmission) -> list[Issue]:
     """A body nothing touches has a free rigid-body mode and takes part in no ratio."""
     touched: set[str] = set()
     for ps in t.planetary_sets:
         touched |= {ps.carrier, *ps.members.values()}
     for gp in t.gear_pairs:
         touched |= set(gp.gears)
-    for item in (*t.shafts, *t.links, *t.clutches):
-        touched |= set(item.between)
+    for between in [*(s.between for s in t.shafts), *(lk.between for lk in t.links)]:
+        touched |= set(between)
+    for c in t.clutches:
+        touched |= set(c.between)
     touched |= {br.body for br in t.brakes}
     return [
-        smap.issue(
+        Issue(
             f"body '{shorten(b.id)}' is in no mesh, shaft, link or element: nothing connects it",
             ("bodies", i, "id"),
-            "connect it (a set's members, a gear pair, a shaft or a link) or remove it; "
+            hint="connect it (a set's members, a gear pair, a shaft or a link) or remove it; "
             "alone it adds a free rigid-body mode",
         )
         for i, b in enumerate(t.bodies)
@@ -165,7 +167,7 @@ def _loose_body_warnings(t: Transmission, smap: SourceMap) -> list[Issue]:
     ]
 
 
-def _kind_warnings(t: Transmission, smap: SourceMap) -> list[Issue]:
+def _kind_warnings(t: Transmission) -> list[Issue]:
     """A body's kind that matches none of its roles in sets usually means a mixed-up id.
     A body may be the ring of one set and the sun of the next, so one matching role is
     enough; kinds shaft and other match any role."""
@@ -183,49 +185,43 @@ def _kind_warnings(t: Transmission, smap: SourceMap) -> list[Issue]:
             continue
         role, path = roles[b.id][0]
         warnings.append(
-            smap.issue(
+            Issue(
                 f"'{shorten(b.id)}' is a {b.kind} but is used as {role}",
                 path,
-                f"its `kind` says {b.kind}; the model follows the role, so check the id here "
+                hint=f"its `kind` says {b.kind}; the model follows the role, so check the id here "
                 "or the body's `kind`",
             )
         )
     return warnings
 
 
-def _backlash_warnings(t: Transmission, smap: SourceMap) -> list[Issue]:
+def _backlash_warnings(t: Transmission) -> list[Issue]:
     """Backlash (the half dead band) of automotive gears is 10-100 µm, well under 1 % of
     the smaller base radius of its mesh (0.2 % in configs/paper_underdrive.yaml); above
     BACKLASH_WARN it is most likely a value written in mm or µm. One warning per written
     backlash (a `mesh_defaults` one serves many meshes), for its worst mesh."""
     worst: dict[Where, tuple[float, float, float, str, str]] = {}
-    meshes: list[tuple[Mesh | None, Where, Geared, str, str, str, str, str]] = []
-    for i, ps in enumerate(t.planetary_sets):
-        for name, (ra, rb, _) in ps.mesh_layout.items():
-            where = ("planetary_sets", i, "meshes", name)
-            gears = (ps.members[ra], ps.members[rb])
-            meshes.append((ps.meshes.get(name), where, ps, ra, rb, *gears, f"{ps.id}.{name}"))
-    for i, gp in enumerate(t.gear_pairs):
-        a, b = gp.gears
-        meshes.append((gp.mesh, ("gear_pairs", i, "mesh"), gp, a, b, a, b, gp.id))
-    for given, own, part, ka, kb, ga, gb, mesh_id in meshes:
-        props = given if given is not None else t.mesh_defaults
+    for m in meshes(t):
+        props = m.given if m.given is not None else t.mesh_defaults
         if props is None or props.backlash <= 0:
             continue
-        where = (*own, "backlash") if given is not None else ("mesh_defaults", "backlash")
-        radii = [(r, g) for r, g in ((base_radius(part, ka), ga), (base_radius(part, kb), gb)) if r]
+        where: Where = (
+            (*m.props_path, "backlash") if m.given is not None else ("mesh_defaults", "backlash")
+        )
+        sizes = [(base_radius(m.owner, key), gear) for key, gear in zip(m.keys, m.gears)]
+        radii = [(r, gear) for r, gear in sizes if r]
         if not radii:
             continue  # teeth without module: no radius to compare with
         r, gear = min(radii)
         ratio = props.backlash / r
         if ratio > BACKLASH_WARN and ratio > worst.get(where, (0.0,))[0]:
-            worst[where] = (ratio, props.backlash, r, gear, mesh_id)
+            worst[where] = (ratio, props.backlash, r, gear, m.id)
     return [
-        smap.issue(
+        Issue(
             f"backlash {b:g} m is {100 * ratio:.3g} % of the base radius {r:.4g} m of "
             f"'{shorten(gear)}' (mesh {shorten(mesh_id)})",
             where,
-            "backlash is the half dead band in m along the line of action, typically "
+            hint="backlash is the half dead band in m along the line of action, typically "
             f"10-100 µm; above {100 * BACKLASH_WARN:g} % of the smaller base radius it is "
             "likely written in mm or µm",
         )
@@ -233,24 +229,26 @@ def _backlash_warnings(t: Transmission, smap: SourceMap) -> list[Issue]:
     ]
 
 
-def _module_warnings(t: Transmission, smap: SourceMap) -> list[Issue]:
+def _module_warnings(t: Transmission) -> list[Issue]:
     """Teeth without a module give ratios but no radii: modal, matrices and simulate
     cannot assemble the mesh stiffness."""
-    parts = [("planetary_sets", i, p) for i, p in enumerate(t.planetary_sets)]
+    parts: list[tuple[str, int, PlanetarySet | GearPair]] = [
+        ("planetary_sets", i, p) for i, p in enumerate(t.planetary_sets)
+    ]
     parts += [("gear_pairs", i, p) for i, p in enumerate(t.gear_pairs)]
     return [
-        smap.issue(
+        Issue(
             f"tooth counts without `module` in '{shorten(p.id)}': modal and matrices need "
             "`module` to turn tooth counts into radii",
             (name, i, "teeth"),
-            "add `module: <m>` (e.g. 0.002 for 2 mm); gear ratios need only the teeth",
+            hint="add `module: <m>` (e.g. 0.002 for 2 mm); gear ratios need only the teeth",
         )
         for name, i, p in parts
         if p.teeth is not None and p.module is None
     ]
 
 
-def ring_fit(ps: PlanetarySet, where: Where, smap: SourceMap) -> list[Issue]:
+def ring_fit(ps: PlanetarySet, where: Where) -> list[Issue]:
     """Coaxiality of sun, planet and ring: r_ring ≈ r_sun + 2·r_planet."""
     if ps.type == "simple":
         sun, planet = "sun", "planet"
@@ -265,23 +263,23 @@ def ring_fit(ps: PlanetarySet, where: Where, smap: SourceMap) -> list[Issue]:
         return []
     unit = "teeth" if ps.teeth is not None else "m"
     return [
-        smap.issue(
+        Issue(
             f"ring {rr:g} {unit} differs from {sun} + 2·{planet} = {rs:g} + 2·{rp:g} = "
             f"{expected:g} {unit} by {100 * (rr - expected) / expected:+.1f} %",
             (*where, geometry_name(ps), "ring"),
-            "planets of equal module fit only when the ring equals sun + 2·planet; "
+            hint="planets of equal module fit only when the ring equals sun + 2·planet; "
             "check the values (profile shift or unequal modules can explain a small gap)",
         )
     ]
 
 
-def oddities(t: Transmission, smap: SourceMap) -> list[Issue]:
+def oddities(t: Transmission) -> list[Issue]:
     """Every warning about a transmission that passed the checks."""
     return [
-        *_ground_warnings(t, smap),
-        *_twin_element_warnings(t, smap),
-        *_loose_body_warnings(t, smap),
-        *_kind_warnings(t, smap),
-        *_backlash_warnings(t, smap),
-        *_module_warnings(t, smap),
+        *_ground_warnings(t),
+        *_twin_element_warnings(t),
+        *_loose_body_warnings(t),
+        *_kind_warnings(t),
+        *_backlash_warnings(t),
+        *_module_warnings(t),
     ]

@@ -7,6 +7,7 @@ line and column the user wrote, so every message can point at the file.
 
 from __future__ import annotations
 
+import dataclasses
 import re
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -14,9 +15,9 @@ from typing import Any
 
 import yaml
 
-from ..errors import ConfigError, Issue, shorten
+from ..errors import AT, ConfigError, FieldPath, Issue, field_text, shorten
 
-Path_ = tuple[str | int, ...]
+Path_ = FieldPath
 
 # A transmission or scenario is a few hundred values nested a few levels deep; these bounds
 # are far beyond any real file and stop an alias bomb (anchors that refer to anchors that
@@ -29,7 +30,10 @@ _PLAIN_COLLECTION_TAGS = ("tag:yaml.org,2002:map", "tag:yaml.org,2002:seq")
 
 @dataclass
 class SourceMap:
-    """Positions (1-based line, column) of the keys and values of one YAML document."""
+    """Positions (1-based line, column) of the keys and values of one YAML document.
+
+    An empty map (``SourceMap("<dict>")``) places issues of data built in code: the file
+    is that name, there are no lines, and a hint's cited place is the field path."""
 
     file: str
     values: dict[Path_, tuple[int, int]] = field(default_factory=dict)
@@ -47,14 +51,38 @@ class SourceMap:
                 return (None, None)
             path = path[:-1]
 
+    def where(self, path: Path_) -> str:
+        """Where a field is written, for a message: 'line 12', or its field path."""
+        line, _ = self.locate(path)
+        return f"line {line}" if line is not None else field_text(tuple(path))
+
+    def place(self, issue: Issue) -> Issue:
+        """``issue`` at the line and column of its field (of the key itself with
+        ``at_key``), with the place its hint cites, and path parts longer than 40
+        characters shortened (no message repeats a long key whole). An issue already
+        placed in a file (a torque table's row, the transmission a scenario names) keeps
+        its place."""
+        if issue.file is not None:
+            return issue
+        line, column = self.locate(issue.path)
+        if issue.at_key and issue.path in self.keys:
+            line, column = self.keys[issue.path]
+        hint = issue.hint
+        if issue.cite is not None and hint is not None:
+            hint = hint.replace(AT, self.where(issue.cite))
+        path = tuple(shorten(p) if isinstance(p, str) else p for p in issue.path)
+        return dataclasses.replace(
+            issue, path=path, file=self.file, line=line, column=column, hint=hint
+        )
+
+    def place_all(self, issues: list[Issue]) -> list[Issue]:
+        return [self.place(i) for i in issues]
+
     def issue(
         self, message: str, path: Path_, hint: str | None = None, *, at_key: bool = False
     ) -> Issue:
-        """An issue at ``path``; ``at_key`` points at the key itself (a misspelt name)."""
-        line, column = self.locate(path)
-        if at_key and tuple(path) in self.keys:
-            line, column = self.keys[tuple(path)]
-        return Issue(message, tuple(path), self.file, line, column, hint)
+        """An issue at ``path``, placed; ``at_key`` points at the key itself (a misspelt name)."""
+        return self.place(Issue(message, tuple(path), hint=hint, at_key=at_key))
 
 
 class _TooDeep(Exception):
@@ -278,7 +306,7 @@ def load_yaml(text: str, file: str = "<input>") -> tuple[Any, SourceMap]:
         # "could not find expected ':'" is noticed on the line after the key that lacks it
         if exc.context == "while scanning a simple key" and exc.context_mark:
             mark = exc.context_mark
-        line, col = _pos(mark) if mark else (None, None)
+        where: tuple[int | None, int | None] = _pos(mark) if mark else (None, None)
         problem = shorten(exc.problem or str(exc), 200)
         if exc.context:
             context = exc.context
@@ -294,7 +322,7 @@ def load_yaml(text: str, file: str = "<input>") -> tuple[Any, SourceMap]:
             hint = "check the indentation and the `key: value` form on this line and the one above"
             if exc.context == "while scanning a simple key":
                 hint = "write `key: value`, with a space after the colon"
-        raise ConfigError([Issue(message, (), file, line, col, hint)]) from None
+        raise ConfigError([Issue(message, (), file, *where, hint)]) from None
     except yaml.reader.ReaderError as exc:
         before = text[: exc.position]
         line, col = before.count("\n") + 1, exc.position - (before.rfind("\n") + 1) + 1

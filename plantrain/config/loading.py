@@ -2,13 +2,13 @@
 
 from __future__ import annotations
 
-import difflib
 from pathlib import Path
 from typing import Any
 
 from ..errors import ConfigError, Issue
 from . import presets
 from .io import SourceMap, load_yaml, read_yaml
+from .messages import did_you_mean
 from .schema import Transmission, parse_transmission
 
 
@@ -21,8 +21,7 @@ def resolve(source: str | Path) -> Path:
     if found is not None:
         return found
     names = list(presets.available())
-    close = difflib.get_close_matches(str(source), names, n=3, cutoff=0.5)
-    hint = (f"did you mean {', '.join(close)}? " if close else "") + f"presets: {', '.join(names)}"
+    hint = did_you_mean(str(source), names, f"presets: {', '.join(names)}")
     raise ConfigError(
         [Issue(f"'{source}' is neither a YAML file nor a preset", (), str(source), hint=hint)]
     )

@@ -4,32 +4,34 @@ long value whole."""
 
 from __future__ import annotations
 
-import dataclasses
 import difflib
 import re
+from collections.abc import Sequence
 from dataclasses import dataclass
 from types import UnionType
 from typing import Annotated, Any, Literal, Union, get_args, get_origin
 
-from pydantic import (
-    BaseModel,
-    ValidationError,
-)
+from pydantic import BaseModel, ValidationError
+from pydantic_core import ErrorDetails
 
 from ..errors import Issue, shorten
-from .io import SourceMap
 from .schema import Transmission
 
 
-def close_matches(word: str, options: list[str]) -> str | None:
-    match = difflib.get_close_matches(str(word)[:100], options, n=3, cutoff=0.5)
+def close_matches(word: str, options: Sequence[str]) -> str | None:
+    """Up to three ``options`` close to ``word``, quoted: "'ring1', 'ring2'"; None if none."""
+    match = difflib.get_close_matches(str(word)[:100], list(options), n=3, cutoff=0.5)
     return ", ".join(f"'{m}'" for m in match) if match else None
 
 
-def did_you_mean(word: str, options: list[str], then: str | None = None) -> str | None:
-    """A hint for a misspelt ``word``: the closest ``options``, if any, then ``then``."""
+def did_you_mean(
+    word: str, options: Sequence[str], then: str | None = None, *, otherwise: str | None = None
+) -> str | None:
+    """The one hint for an unknown name (a field, id, preset, type or element):
+    "did you mean 'x'?" with the closest ``options``, or ``otherwise`` when none is close,
+    followed by ``then`` in either case."""
     close = close_matches(word, options)
-    guess = f"did you mean {close}?" if close else None
+    guess = f"did you mean {close}?" if close else otherwise
     return " ".join(part for part in (guess, then) if part) or None
 
 
@@ -216,32 +218,32 @@ def _doc(root: Any) -> str:
     return "docs/yaml.md" if root is Transmission else "docs/simulation.md"
 
 
-def _union_issue(step: _UnionStep, err: dict[str, Any], data: Any, smap: SourceMap, root) -> Issue:
+def _union_issue(step: _UnionStep, data: Any, root: type[BaseModel]) -> Issue:
     """One issue for a whole union: what may be written there."""
     value = _value_at(data, step.path)
     if step.discriminator is None:
-        return smap.issue(
+        return Issue(
             f"write {_describe(Union[step.options])}",  # noqa: UP007 (a runtime union)
             step.path,
-            f"found {_what(value)}",
+            hint=f"found {_what(value)}",
         )
     tags = [t for o in step.options for t in _tags(o, step.discriminator)]
     give = f"give `{step.discriminator}:` one of {', '.join(tags)}"
     if isinstance(value, dict) and step.discriminator in value:
         tag = value[step.discriminator]
-        return smap.issue(
+        return Issue(
             f"unknown {step.discriminator} {shorten(repr(tag))}: {give}",
             (*step.path, step.discriminator),
-            did_you_mean(str(tag), tags, f"see {_doc(root)}"),
+            hint=did_you_mean(str(tag), tags, f"see {_doc(root)}"),
         )
     if isinstance(value, dict):
-        return smap.issue(
-            give, step.path, f"each entry says what it is by its `type:`; see {_doc(root)}"
+        return Issue(
+            give, step.path, hint=f"each entry says what it is by its `type:`; see {_doc(root)}"
         )
-    return smap.issue(
+    return Issue(
         f"write a mapping with `{step.discriminator}:` one of {', '.join(tags)}",
         step.path,
-        f"found {_what(value)}",
+        hint=f"found {_what(value)}",
     )
 
 
@@ -270,7 +272,7 @@ def _count_message(path: tuple[str | int, ...], value: Any) -> tuple[str, str]:
     return message, hint
 
 
-def _hint_for(err: dict[str, Any], walk: _Walk, root: type[BaseModel]) -> str | None:
+def _hint_for(err: ErrorDetails, walk: _Walk, root: type[BaseModel]) -> str | None:
     kind = err["type"]
     path = walk.path
     if not path:
@@ -309,7 +311,7 @@ def is_number(text: str) -> bool:
     return True
 
 
-def _message(err: dict[str, Any]) -> str:
+def _message(err: ErrorDetails) -> str:
     """pydantic's message without its prefix, and without a long echo of the input."""
     msg = err["msg"]
     if msg.startswith("Value error, "):
@@ -322,20 +324,12 @@ def _message(err: dict[str, Any]) -> str:
     return shorten(msg, 300)
 
 
-def tidy(issue: Issue) -> Issue:
-    """A path part longer than 40 characters (a key the user mistyped at length) shortened,
-    so no message repeats a user's text whole."""
-    if any(isinstance(p, str) and len(p) > 40 for p in issue.path):
-        path = tuple(shorten(p) if isinstance(p, str) else p for p in issue.path)
-        return dataclasses.replace(issue, path=path)
-    return issue
-
-
 def pydantic_issues(
-    exc: ValidationError, data: Any, smap: SourceMap, root: type[BaseModel] | None = None
+    exc: ValidationError, data: Any, root: type[BaseModel] | None = None
 ) -> list[Issue]:
-    """pydantic's errors as Issues at the user's lines; ``root`` is the model validated
-    (a Transmission unless given), for the fields an unknown key could have meant.
+    """pydantic's errors as Issues at the user's field paths (a source map places them);
+    ``root`` is the model validated (a Transmission unless given), for the fields an
+    unknown key could have meant.
 
     A union's branches are not the user's concern: when no branch fits, one issue says
     what may be written there; when one branch got inside the data (a list for a text or
@@ -368,7 +362,7 @@ def pydantic_issues(
             skip = True
             if step.prefix not in done:
                 done.add(step.prefix)
-                issues.append(_union_issue(step, err, data, smap, root))
+                issues.append(_union_issue(step, data, root))
             break
         if skip:
             continue
@@ -390,5 +384,5 @@ def pydantic_issues(
         elif err["type"] == "extra_forbidden" and path:
             msg = f"unknown field '{shorten(path[-1])}'"
         at_key = err["type"] == "extra_forbidden" or walk.in_key
-        issues.append(tidy(smap.issue(msg, path, hint, at_key=at_key)))
+        issues.append(Issue(msg, path, hint=hint, at_key=at_key))
     return issues

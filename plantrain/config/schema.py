@@ -10,6 +10,7 @@ errors are worded.
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 from typing import Annotated, Any, Literal
 
 from pydantic import (
@@ -23,12 +24,13 @@ from pydantic import (
     model_validator,
 )
 
-from ..errors import ConfigError, Issue
+from ..errors import ConfigError, FieldPath, Issue
+from . import naming
 from .io import SourceMap
 
 GROUND = "ground"
 
-Where = tuple[str | int, ...]
+Where = FieldPath
 
 # Strict: YAML's `true` is not 1.0 and a quoted "2.5" is a text; an int is a fine float.
 Positive = Annotated[StrictFloat, Field(gt=0, allow_inf_nan=False)]
@@ -117,8 +119,11 @@ def geometry_name(part: Geared) -> str:
     return "radii" if part.radii is not None else "teeth"
 
 
-def geometry(part: Geared) -> dict[str, Any]:
-    return part.radii if part.radii is not None else part.teeth  # type: ignore[return-value]
+def geometry(part: Geared) -> Mapping[str, float]:
+    """The member → base radius or tooth count mapping the part gives (exactly one)."""
+    given = part.radii if part.radii is not None else part.teeth
+    assert given is not None  # Geared._one_geometry
+    return given
 
 
 def pitch_radius(part: Geared, key: str) -> float | None:
@@ -126,7 +131,7 @@ def pitch_radius(part: Geared, key: str) -> float | None:
     cos = math.cos(math.radians(part.pressure_angle))
     if part.radii is not None:
         return part.radii[key] / cos
-    return None if part.module is None else part.module * part.teeth[key] / 2
+    return None if part.module is None else part.module * geometry(part)[key] / 2
 
 
 def base_radius(part: Geared, key: str) -> float | None:
@@ -209,7 +214,12 @@ class Brake(_Model):
 
 
 class Transmission(_Model):
-    """A whole transmission as written in its YAML file."""
+    """A whole transmission as written in its YAML file.
+
+    Build one with :func:`validate` (data built in code), :func:`plantrain.load` or
+    :func:`plantrain.loads`: they run every check of ``docs/yaml.md``. ``Transmission(...)``
+    and ``Transmission.model_validate`` check the field types only; the graph stage then
+    runs the remaining checks (:func:`checked`) before it uses the transmission."""
 
     title: str
     citation: str | None = None
@@ -231,6 +241,8 @@ class Transmission(_Model):
     _warnings: list[Issue] = PrivateAttr(default_factory=list)
     # where each field was written, so later stages can point at the user's line
     _smap: SourceMap | None = PrivateAttr(default=None)
+    # the cross-reference checks passed (validate, load, or checked() did them)
+    _checked: bool = PrivateAttr(default=False)
 
     @property
     def source(self) -> str:
@@ -243,25 +255,34 @@ class Transmission(_Model):
 
     @property
     def elements(self) -> list[Clutch | Brake]:
-        """Shift elements (clutches, then brakes), in file order."""
-        return [*self.clutches, *self.brakes]
+        """Shift elements in the one element order: clutches, then brakes, in file order."""
+        return naming.element_order(self.clutches, self.brakes)
 
     @property
     def element_ids(self) -> list[str]:
-        return [e.id for e in self.elements]
+        """Shift-element ids in the one element order (:mod:`plantrain.config.naming`)."""
+        return naming.element_ids(self)
+
+    @property
+    def mesh_ids(self) -> list[str]:
+        """Mesh ids (``<set>.<mesh>``, a gear pair's id), sets' meshes then gear pairs."""
+        return naming.mesh_ids(self)
 
     @property
     def body_ids(self) -> list[str]:
         return [b.id for b in self.bodies]
 
+    def place(self, issue: Issue) -> Issue:
+        """``issue`` at the line the user wrote its field on, when ``self`` came from a
+        file (its source map is kept); named by its field path otherwise."""
+        smap = self._smap if self._smap is not None else SourceMap(self.source)
+        return smap.place(issue)
+
 
 def user_error(t: Transmission, message: str, path: Where, hint: str | None = None) -> ConfigError:
     """A problem with what the user wrote that a later stage found: a ConfigError at the
-    field's line when ``t`` was parsed from a file (its source map is kept), else without."""
-    from .messages import tidy
-
-    smap = t._smap if t._smap is not None else SourceMap(t.source)
-    return ConfigError([tidy(smap.issue(message, path, hint))])
+    field's line when ``t`` was parsed from a file, else naming the field path."""
+    return ConfigError([t.place(Issue(message, tuple(path), hint=hint))])
 
 
 def require_radii(t: Transmission) -> None:
@@ -279,10 +300,24 @@ def require_radii(t: Transmission) -> None:
                 )
 
 
+def validate(data: Any, source: str = "<dict>") -> Transmission:
+    """Plain data built in code (the mapping a YAML file would hold) → a checked
+    :class:`Transmission`, with the same checks as a file. Every problem is a
+    :class:`ConfigError` whose issues name the field path (``clutches[0].between[1]``)
+    and ``source`` as their file, without a line; warnings are kept on ``.warnings``."""
+    return _validated(data, SourceMap(source))
+
+
 def parse_transmission(data: Any, smap: SourceMap) -> Transmission:
-    """Validate plain YAML data into a :class:`Transmission`, or raise :class:`ConfigError`."""
-    from .checks import check
-    from .messages import pydantic_issues, tidy
+    """YAML data read with its source map → a checked :class:`Transmission`: the checks
+    of :func:`validate`, every issue placed at the line and column the user wrote."""
+    return _validated(data, smap)
+
+
+def _validated(data: Any, smap: SourceMap) -> Transmission:
+    """The field types (pydantic), then the cross-reference and physical checks; ``smap``
+    only places what they find."""
+    from .messages import pydantic_issues
 
     if not isinstance(data, dict):
         raise ConfigError(
@@ -295,11 +330,23 @@ def parse_transmission(data: Any, smap: SourceMap) -> Transmission:
     try:
         t = Transmission.model_validate(data)
     except ValidationError as exc:
-        raise ConfigError(pydantic_issues(exc, data, smap)) from None
-    errors, warnings = check(t, smap)
-    if errors:
-        raise ConfigError([tidy(e) for e in errors])
+        raise ConfigError(smap.place_all(pydantic_issues(exc, data))) from None
     t._source = smap.file
-    t._warnings = [tidy(w) for w in warnings]
     t._smap = smap
+    return checked(t)
+
+
+def checked(t: Transmission) -> Transmission:
+    """``t`` once it has passed the cross-reference and physical checks (run here the
+    first time), else a :class:`ConfigError` placed where ``t`` was read from. A stage
+    that builds on a transmission calls it, so one made with ``Transmission(...)`` is
+    refused with the field path instead of failing inside (a ``KeyError``)."""
+    from .checks import check
+
+    if not t._checked:
+        errors, warnings = check(t)
+        if errors:
+            raise ConfigError([t.place(e) for e in errors])
+        t._warnings = [t.place(w) for w in warnings]
+        t._checked = True
     return t

@@ -13,7 +13,8 @@ from typing import Literal
 
 import networkx as nx
 
-from ..config.schema import GROUND, GearPair, Mesh, PlanetarySet, Transmission, user_error
+from ..config.naming import MeshSpec, element_order, meshes, planet_copy_id
+from ..config.schema import GROUND, GearPair, Mesh, PlanetarySet, Transmission, checked
 
 PlanetModel = Literal["lumped", "individual"]
 
@@ -79,27 +80,31 @@ class BrakeEdge:
         return GROUND
 
 
+Edge = MeshEdge | ShaftEdge | LinkEdge | ClutchEdge | BrakeEdge
+
+
 def base_radius(teeth: int, module: float, pressure_angle_deg: float) -> float:
     """Base-circle radius of a gear: m·z·cos(α)/2."""
     return module * teeth * math.cos(math.radians(pressure_angle_deg)) / 2.0
 
 
-def _radii(part: PlanetarySet | GearPair, role: str) -> tuple[float | None, int | None]:
+def _radii(part: PlanetarySet | GearPair, key: str) -> tuple[float | None, int | None]:
     if part.radii is not None:
-        return part.radii[role], None
-    z = part.teeth[role]
+        return part.radii[key], None
+    assert part.teeth is not None  # Geared._one_geometry: radii or teeth
+    z = part.teeth[key]
     r = None if part.module is None else base_radius(z, part.module, part.pressure_angle)
     return r, z
 
 
 def _mesh_props(given: Mesh | None, t: Transmission) -> Mesh:
     props = given if given is not None else t.mesh_defaults
-    assert props is not None  # checks.check guarantees it
+    assert props is not None  # the checks guarantee it
     return props
 
 
 def _planet_copies(body_id: str, n: int, planets: PlanetModel) -> list[str]:
-    return [body_id] if planets == "lumped" else [f"{body_id}.{k + 1}" for k in range(n)]
+    return [body_id] if planets == "lumped" else [planet_copy_id(body_id, k + 1) for k in range(n)]
 
 
 def build_graph(t: Transmission, planets: PlanetModel = "lumped") -> nx.MultiGraph:
@@ -108,109 +113,91 @@ def build_graph(t: Transmission, planets: PlanetModel = "lumped") -> nx.MultiGra
     With ``planets="lumped"`` (the paper's assumption 3) each planet body is one node whose
     inertia counts n times. With ``"individual"`` each planet becomes n nodes ``p.1 … p.n``
     with its own meshes, which exposes the planet modes lumping hides.
+
+    ``t`` is checked first (:func:`plantrain.config.schema.checked`, done once): a
+    transmission built in code with an unknown id is a ConfigError naming the field, not
+    a KeyError here or in the assembly.
     """
+    checked(t)
     g = nx.MultiGraph(title=t.title, input=t.input, output=t.output, planets=planets, order=[])
+    _add_bodies(g, t, planets)
+    for mesh in meshes(t):
+        _add_mesh(g, mesh, _mesh_props(mesh.given, t), planets)
+    for s in t.shafts:
+        _add_edge(g, *s.between, "shaft", ShaftEdge(s.id, *s.between, s.stiffness, s.damping))
+    for lk in t.links:
+        _add_edge(g, *lk.between, "link", LinkEdge(lk.id, *lk.between))
+    for c in t.clutches:
+        _add_edge(g, *c.between, "clutch", ClutchEdge(c.id, *c.between))
+    for br in t.brakes:
+        _add_edge(g, br.body, GROUND, "brake", BrakeEdge(br.id, br.body))
+    return g
 
-    def add(u: str, v: str, kind: str, element) -> None:
-        g.add_edge(u, v, key=(kind, element.id), kind=kind, element=element)
-        g.graph["order"].append((u, v, (kind, element.id)))
 
+def _add_edge(g: nx.MultiGraph, u: str, v: str, kind: str, element: Edge) -> None:
+    """An edge keyed ``(kind, id)``; ``g.graph["order"]`` keeps the file order."""
+    g.add_edge(u, v, key=(kind, element.id), kind=kind, element=element)
+    g.graph["order"].append((u, v, (kind, element.id)))
+
+
+def _add_bodies(g: nx.MultiGraph, t: Transmission, planets: PlanetModel) -> None:
+    """A node per body (per planet with individual planets), then ground. ``count`` is the
+    number of planets a node stands for, ``copy`` its planet number k (0: not a copy)."""
     planet_count: dict[str, int] = {}
     for ps in t.planetary_sets:
         for role, body_id in ps.members.items():
             if role.startswith("planet"):
                 planet_count[body_id] = ps.planets
-    for i, b in enumerate(t.bodies):
+    for b in t.bodies:
         n = planet_count.get(b.id, 1)
-        if b.kind == "planet" and b.id not in planet_count:
-            # checks.check refuses this first; a Transmission not built by it lands here
-            raise user_error(
-                t,
-                f"planet '{b.id}' is in no planetary set",
-                ("bodies", i, "kind"),
-                "name it as a planet in a set's `members`, or give it another `kind`",
-            )
         copies = _planet_copies(b.id, n, planets) if b.id in planet_count else [b.id]
-        for name in copies:
-            mult = n if planets == "lumped" else 1
-            g.add_node(name, kind=b.kind, inertia=b.inertia * mult, body=b.id, count=mult)
-    g.add_node(GROUND, kind="ground", inertia=0.0, body=GROUND, count=1)
+        mult = n if planets == "lumped" else 1
+        for k, name in enumerate(copies):
+            copy = k + 1 if name != b.id else 0
+            g.add_node(
+                name, kind=b.kind, inertia=b.inertia * mult, body=b.id, count=mult, copy=copy
+            )
+    g.add_node(GROUND, kind="ground", inertia=0.0, body=GROUND, count=1, copy=0)
 
-    for ps in t.planetary_sets:
-        for name, (role_a, role_b, internal) in ps.mesh_layout.items():
-            props = _mesh_props(ps.meshes.get(name), t)
-            r_a, z_a = _radii(ps, role_a)
-            r_b, z_b = _radii(ps, role_b)
-            a, b = ps.members[role_a], ps.members[role_b]
-            copies_a = (
-                _planet_copies(a, ps.planets, planets) if role_a.startswith("planet") else None
-            )
-            copies_b = (
-                _planet_copies(b, ps.planets, planets) if role_b.startswith("planet") else None
-            )
-            k_count = ps.planets if planets == "lumped" else 1
-            n_rows = 1 if planets == "lumped" else ps.planets
-            for k in range(n_rows):
-                ga = copies_a[k] if copies_a else a
-                gb = copies_b[k] if copies_b else b
-                mid = f"{ps.id}.{name}" + ("" if n_rows == 1 else f".{k + 1}")
-                edge = MeshEdge(
-                    mid,
-                    ga,
-                    gb,
-                    ps.carrier,
-                    r_a,
-                    r_b,
-                    -1 if internal else 1,
-                    k_count,
-                    props.stiffness,
-                    props.damping,
-                    props.backlash,
-                    z_a,
-                    z_b,
-                    ps.id,
-                )
-                add(ga, gb, "mesh", edge)
-    for gp in t.gear_pairs:
-        props = _mesh_props(gp.mesh, t)
-        a, b = gp.gears
-        r_a, z_a = _radii(gp, a)
-        r_b, z_b = _radii(gp, b)
+
+def _add_mesh(g: nx.MultiGraph, mesh: MeshSpec, props: Mesh, planets: PlanetModel) -> None:
+    """One mesh row, or with individual planets one row per planet (``<set>.<mesh>.<k>``)."""
+    (r_a, z_a), (r_b, z_b) = (_radii(mesh.owner, key) for key in mesh.keys)
+    rows = 1 if planets == "lumped" else mesh.planets
+    count = mesh.planets if planets == "lumped" else 1
+    copies = [
+        _planet_copies(gear, mesh.planets, planets) if mesh.is_planet(side) else None
+        for side, gear in enumerate(mesh.gears)
+    ]
+    for k in range(rows):
+        ga, gb = (c[k] if c else gear for c, gear in zip(copies, mesh.gears))
         edge = MeshEdge(
-            gp.id,
-            a,
-            b,
-            None,
+            mesh.row_id(None if rows == 1 else k + 1),
+            ga,
+            gb,
+            mesh.carrier,
             r_a,
             r_b,
-            -1 if gp.type == "internal" else 1,
-            1,
+            -1 if mesh.internal else 1,
+            count,
             props.stiffness,
             props.damping,
             props.backlash,
             z_a,
             z_b,
-            gp.id,
+            mesh.owner.id,
         )
-        add(a, b, "mesh", edge)
-    for s in t.shafts:
-        e = ShaftEdge(s.id, s.between[0], s.between[1], s.stiffness, s.damping)
-        add(e.a, e.b, "shaft", e)
-    for lk in t.links:
-        e = LinkEdge(lk.id, *lk.between)
-        add(e.a, e.b, "link", e)
-    for c in t.clutches:
-        e = ClutchEdge(c.id, *c.between)
-        add(e.a, e.b, "clutch", e)
-    for br in t.brakes:
-        e = BrakeEdge(br.id, br.body)
-        add(e.a, GROUND, "brake", e)
-    return g
+        _add_edge(g, ga, gb, "mesh", edge)
 
 
 def edges_of(g: nx.MultiGraph, kind: str) -> list:
     """Edge objects of one kind, in file order."""
     return [g.edges[u, v, key]["element"] for u, v, key in g.graph["order"] if key[0] == kind]
+
+
+def element_edges(g: nx.MultiGraph) -> list[ClutchEdge | BrakeEdge]:
+    """The shift elements' edges in the one element order: clutches, then brakes."""
+    return element_order(edges_of(g, "clutch"), edges_of(g, "brake"))
 
 
 def coordinates_of(g: nx.MultiGraph) -> list[str]:

@@ -16,9 +16,10 @@ from functools import cached_property
 import networkx as nx
 import numpy as np
 
+from ..config.messages import did_you_mean
 from ..config.schema import GROUND
-from ..errors import TopologyError
-from .graph import coordinates_of, edges_of
+from ..errors import TopologyError, shorten
+from .graph import coordinates_of, edges_of, element_edges
 
 
 class _UnionFind:
@@ -60,8 +61,8 @@ class Topology:
 
 
 def element_ids(g: nx.MultiGraph) -> list[str]:
-    """Shift-element ids in file order: clutches, then brakes."""
-    return [e.id for e in edges_of(g, "clutch")] + [e.id for e in edges_of(g, "brake")]
+    """Shift-element ids in the one element order: clutches, then brakes, in file order."""
+    return [e.id for e in element_edges(g)]
 
 
 def _check_engaged(
@@ -69,15 +70,12 @@ def _check_engaged(
 ) -> tuple[str, ...]:
     """The engaged ids sorted, each checked against ``known`` (default: the graph's elements,
     which costs a pass over the graph: callers checking many states pass them once)."""
-    import difflib
-
     known = element_ids(g) if known is None else list(known)
     out = []
     for e in engaged:
         if e not in known:
-            close = difflib.get_close_matches(e, known, n=3, cutoff=0.5)
-            hint = f"did you mean {', '.join(close)}?" if close else f"elements: {', '.join(known)}"
-            raise TopologyError(f"unknown clutch or brake '{e}' ({hint})")
+            hint = did_you_mean(e, known, otherwise=f"elements: {', '.join(known)}")
+            raise TopologyError(f"unknown clutch or brake '{shorten(e)}' ({hint})")
         out.append(e)
     return tuple(sorted(set(out)))
 
