@@ -207,7 +207,7 @@ def _value_at(data: Any, path: tuple[str | int, ...]) -> Any:
     for part in path:
         if isinstance(node, dict) and part in node:
             node = node[part]
-        elif isinstance(node, list) and isinstance(part, int) and 0 <= part < len(node):
+        elif isinstance(node, (list, tuple)) and isinstance(part, int) and 0 <= part < len(node):
             node = node[part]
         else:
             return None

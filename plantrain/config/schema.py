@@ -1,10 +1,12 @@
-"""The transmission file format: the pydantic models of every field, and its parsing.
+"""The transmission format: the pydantic models of every field, and its validation from
+plain data (:func:`validate`, for data built in code) or from YAML read with its source map
+(:func:`parse_transmission`).
 
 SI units everywhere: inertia kg·m², radius and backlash m, mesh stiffness N/m, mesh
 damping N·s/m, shaft stiffness N·m/rad, shaft damping N·m·s/rad. ``docs/yaml.md`` is the
-reference for every field; :mod:`plantrain.config.checks` and :mod:`plantrain.config.diagnostics` hold what
-is refused and warned beyond the field types, :mod:`plantrain.config.messages` how pydantic's
-errors are worded.
+reference for every field; :mod:`plantrain.config.checks` and the modules it calls hold what
+is refused and warned beyond the field types, :mod:`plantrain.config.messages` how
+pydantic's errors are worded, :mod:`plantrain.config.naming` the element order and mesh ids.
 """
 
 from __future__ import annotations
@@ -272,6 +274,17 @@ class Transmission(_Model):
     def body_ids(self) -> list[str]:
         return [b.id for b in self.bodies]
 
+    def model_copy(
+        self, *, update: Mapping[str, Any] | None = None, deep: bool = False
+    ) -> Transmission:
+        """A copy; with ``update`` it is no longer known to pass the checks (pydantic does
+        not validate an update), so the graph stage checks it again."""
+        copy = super().model_copy(update=update, deep=deep)
+        if update:
+            copy._checked = False
+            copy._warnings = []
+        return copy
+
     def place(self, issue: Issue) -> Issue:
         """``issue`` at the line the user wrote its field on, when ``self`` came from a
         file (its source map is kept); named by its field path otherwise."""
@@ -305,7 +318,7 @@ def validate(data: Any, source: str = "<dict>") -> Transmission:
     :class:`Transmission`, with the same checks as a file. Every problem is a
     :class:`ConfigError` whose issues name the field path (``clutches[0].between[1]``)
     and ``source`` as their file, without a line; warnings are kept on ``.warnings``."""
-    return _validated(data, SourceMap(source))
+    return _validated(dict(data) if isinstance(data, Mapping) else data, SourceMap(source))
 
 
 def parse_transmission(data: Any, smap: SourceMap) -> Transmission:

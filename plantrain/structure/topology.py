@@ -65,7 +65,7 @@ def element_ids(g: nx.MultiGraph) -> list[str]:
     return [e.id for e in element_edges(g)]
 
 
-def _check_engaged(
+def check_engaged(
     g: nx.MultiGraph, engaged: Iterable[str], known: Iterable[str] | None = None
 ) -> tuple[str, ...]:
     """The engaged ids sorted, each checked against ``known`` (default: the graph's elements,
@@ -80,6 +80,9 @@ def _check_engaged(
     return tuple(sorted(set(out)))
 
 
+_check_engaged = check_engaged  # the former private name, still imported by the analyses
+
+
 def merge(
     g: nx.MultiGraph,
     engaged: Iterable[str] = (),
@@ -91,7 +94,7 @@ def merge(
     ``extra`` adds further (a, b) joins, b possibly ground: the simulation uses it for a
     friction clutch that has locked and a body that sticks on its Coulomb friction.
     """
-    engaged = _check_engaged(g, engaged)
+    engaged = check_engaged(g, engaged)
     on = set(engaged)
     full = coordinates_of(g)
     nodes = [*full, GROUND]
@@ -137,7 +140,7 @@ def states(
     ids = element_ids(g)
     if only is not None:
         for s in only:
-            yield _check_engaged(g, s, ids)
+            yield check_engaged(g, s, ids)
         return
     if len(ids) > 20:
         raise TopologyError(f"{len(ids)} shift elements give 2^{len(ids)} states; pass a list")
