@@ -618,6 +618,25 @@ ALL_DRIVES = [
 ]
 
 
+EV_ELEMENT_IDS = ["C_cu", "C_co", "C_ru1", "C_ru2", "C_ro1", "C_ro2"]  # file order
+
+
+def test_the_balance_check_covers_every_drive():
+    """ALL_DRIVES (the parametrization below) holds exactly the drives the hand-written models
+    give, so no transmission's drives can drop out of the balance check unnoticed."""
+    got = {name: {frozenset(s) for n, s in ALL_DRIVES if n == name} for name in TRANSMISSIONS}
+    subsets = [
+        frozenset(c)
+        for k in range(len(EV_ELEMENT_IDS) + 1)
+        for c in itertools.combinations(EV_ELEMENT_IDS, k)
+    ]
+    assert got["ev-mst"] == {s for s in subsets if ev_rule(s) == "drive"}
+    for name, model in (("configs/zf_8hp70.yaml", hp8_model), ("configs/zf_6hp26.yaml", hp6_model)):
+        states = [frozenset(c) for k in range(6) for c in itertools.combinations("ABCDE", k)]
+        assert got[name] == {s for s in states if model(sorted(s))[0] == "drive"}, name
+    assert len(got["ev-mst"]) == 9
+
+
 @pytest.fixture(scope="module")
 def models():
     return {
@@ -656,7 +675,7 @@ def test_torque_and_power_balance(models, name, engaged):
     pieces += [{b} for b in tq if b not in linked]
     ground_link = 0.0
     for piece in pieces:
-        total = sum(tq.get(b, 0.0) for b in piece)
+        total = sum(tq[b] for b in piece)  # every body of a set takes mesh forces
         if piece & set(spec["ground"]):
             ground_link += -total  # torque the housing link applies to the piece
         else:
@@ -1011,13 +1030,13 @@ def test_ground_link_written_ground_last():
 
 
 def test_all_states_order_and_count(ev):
-    """analyse_all covers every subset once, by size then file order."""
+    """analyse_all covers every subset once, by size then file order (each state's engaged
+    elements listed sorted)."""
     _, results = ev
     sizes = [len(r.engaged) for r in results]
     assert sizes == sorted(sizes)
     assert len({frozenset(r.engaged) for r in results}) == 64
-    assert all(
-        frozenset(c) in by_state(results)
-        for k in range(7)
-        for c in itertools.combinations(["C_cu", "C_co", "C_ru1", "C_ru2", "C_ro1", "C_ro2"], k)
-    )
+    expected = [
+        tuple(sorted(c)) for k in range(7) for c in itertools.combinations(EV_ELEMENT_IDS, k)
+    ]
+    assert [r.engaged for r in results] == expected

@@ -197,12 +197,15 @@ def test_radii_instead_of_teeth_give_the_same_classes_and_float_ratios():
     )
     plan = stage_plan(40, 6)
     assert len(results) == 64
+    drives = 0
     for r in results:
         assert r.kind == expected_kind(plan, r.engaged), r.engaged
         assert r.ratio_exact is None
         if r.kind == "drive":
             ratio = walk(plan, z, r.engaged)[-1][4]
             assert r.ratio == pytest.approx(float(ratio), rel=1e-9)
+            drives += 1
+    assert drives == 2**3  # one brake of each of the three pairs
 
 
 # --------------------------------------------------------------------------- other paths

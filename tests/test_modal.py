@@ -544,9 +544,15 @@ def test_mac_between_neighbouring_gears(ev):
     m2 = modes(full, structure.reduce(full, structure.merge(g, ["C_co", "C_ru2"])))
     assert m1.bodies == m2.bodies
     M = mac(m1.body_shapes, m2.body_shapes)
-    assert M.shape == (len(m1.omega), len(m2.omega))
-    assert np.all(M >= 0) and np.all(M <= 1 + 1e-12)
-    assert np.all(np.isfinite(M))
+    assert M.shape == (len(m1.omega), len(m2.omega)) == (13, 13)
+    assert np.all(M >= 0) and np.all(M <= 1 + 1e-12)  # NaN fails both
+    # the definition, |φ1ᵀφ2|² / (φ1ᵀφ1 · φ2ᵀφ2), entry by entry
+    for i in range(13):
+        for j in range(13):
+            a, b = m1.body_shapes[:, i], m2.body_shapes[:, j]
+            assert M[i, j] == pytest.approx(
+                (a @ b) ** 2 / ((a @ a) * (b @ b)), rel=1e-12, abs=1e-15
+            )
 
 
 # ------------------------------------------------------------------------- 7. Campbell
@@ -625,6 +631,8 @@ def test_crossings_with_the_sets_own_modes(toothed):
     g, state = toothed
     full = structure.assemble(g)
     m = modes(full, structure.reduce(full, structure.merge(g, ["B"])), damped=False)
+    # sun, planet, carrier (ring held) less two independent mesh rows: one rigid-body mode
+    assert m.rigid_body_modes == 1 and len(m.omega) == 2
     orders = mesh_orders(edges_of(g, "mesh"), state, module=1.5e-3)
     order = ZS * (1 - 1 / (1 + ZR / ZS))
     found = crossings(orders, list(m.frequencies_hz), (0.0, 1.0e6), harmonics=2)

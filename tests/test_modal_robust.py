@@ -127,7 +127,10 @@ def test_extreme_inertia_in_a_set_exits_0_with_eigh_frequencies(tmp_path, capsys
     assert d["rigid_body_modes"] == 1  # the drive: sun and carrier turn together
     w2 = scipy.linalg.eigh(K, M, eigvals_only=True)[1:]
     np.testing.assert_allclose(d["frequencies_rad_s"], np.sqrt(w2), rtol=1e-9)
-    assert all(z is None or math.isfinite(z) for z in d["damping_ratios"])
+    # the roots pair now: every mode has its damping ratio (damped meshes: ζ > 0), no warning
+    assert d["warnings"] == [] and "warning" not in err
+    assert len(d["damping_ratios"]) == 2
+    assert all(z is not None and math.isfinite(z) and z > 0 for z in d["damping_ratios"])
 
 
 def two_locked_sets_yaml():
@@ -183,8 +186,10 @@ def test_two_sets_locked_by_links_with_a_sun_brake(tmp_path, capsys):
 def test_the_damped_solve_never_calls_the_generalized_eigensolver(monkeypatch):
     """ggev ('did not converge') is out of the path: eig with a B matrix raises here."""
     real_eig = scipy.linalg.eig
+    calls = []
 
     def eig(a, b=None, *args, **kw):
+        calls.append(b is None)
         if b is not None:
             raise np.linalg.LinAlgError("ggev did not converge")
         return real_eig(a, *args, **kw)
@@ -194,6 +199,7 @@ def test_the_damped_solve_never_calls_the_generalized_eigensolver(monkeypatch):
     g = structure.build_graph(t)
     full = structure.assemble(g)
     m = pm.modes(full, structure.reduce(full, structure.merge(g, ["B_sun"])))
+    assert calls and all(calls)  # the damped solve went through eig, never with a B matrix
     assert m.warnings == ()
     assert np.all(np.isfinite(m.damping_ratios))
 
@@ -340,7 +346,7 @@ def test_random_inertias_frequencies_against_mpmath():
     import mpmath as mp
 
     rng = np.random.default_rng(7)
-    worst = 0.0
+    worst, checked = 0.0, 0
     for _ in range(60):
         K, mass, rigid = random_problem(rng)
         n = len(mass)
@@ -350,8 +356,11 @@ def test_random_inertias_frequencies_against_mpmath():
             A = mp.matrix([[s[i] * mp.mpf(K[i, j]) * s[j] for j in range(n)] for i in range(n)])
             ref = sorted(float(mp.sqrt(abs(e))) for e in mp.eigsy(A, eigvals_only=True))
         ref = np.array(ref[rigid:])
+        assert len(res.omega) - rigid == ref.size
         if ref.size:
             worst = max(worst, float(np.max(np.abs(res.omega[rigid:] - ref) / ref)))
+            checked += 1
+    assert checked >= 40  # most random problems have elastic modes to compare
     assert worst < 1e-9
 
 
@@ -419,8 +428,21 @@ def test_neutral_states_report_several_rigid_body_modes(capsys, engage, dof):
 
 
 def test_campbell_still_runs_on_the_undamped_modes(capsys):
+    """Every ev-mst gear (7 ratios from 9 drive states) with its elastic frequencies, and
+    each crossing where its set's mesh harmonic meets one: n = 60·f / (h·order)."""
     assert main(["campbell", "ev-mst", "--speed", "0:6000rpm", "--json"]) == 0
-    assert json.loads(capsys.readouterr().out)
+    d = json.loads(capsys.readouterr().out)
+    assert [g["gear"] for g in d["gears"]] == [str(k) for k in range(1, 8)]
+    assert sum(len(g["crossings"]) for g in d["gears"]) > 0
+    for gear in d["gears"]:
+        freqs = gear["frequencies_hz"]
+        assert len(freqs) == 13 and all(f > 0 for f in freqs)  # 14 coordinates, 1 rigid
+        order = {o["owner"]: o["order"] for o in gear["mesh_orders"]}
+        for c in gear["crossings"]:
+            assert 0 <= c["speed_rpm"] <= 6000
+            assert c["frequency_hz"] == freqs[c["mode"] - 1]
+            expected = 60 * c["frequency_hz"] / (c["harmonic"] * order[c["owner"]])
+            assert c["speed_rpm"] == pytest.approx(expected, rel=1e-12)
 
 
 @pytest.mark.parametrize("heavy, warned", [(1e20, False), (1e30, True)])

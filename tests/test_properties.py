@@ -38,9 +38,11 @@ from __future__ import annotations
 import contextlib
 import io
 import itertools
+import json
 import math
 import os
 import tempfile
+from collections import Counter
 from dataclasses import dataclass, field
 from fractions import Fraction as F
 from pathlib import Path
@@ -481,48 +483,71 @@ def _close(a: float, b: float, rel: float = 1e-7, abs_: float = 1e-9) -> bool:
     return abs(a - b) <= rel * max(abs(a), abs(b)) + abs_
 
 
-@_settings(100)
-@given(designs())
-def test_rigid_view_matches_willis_in_fractions(d: Design):
-    note(d.text)
-    t = loads(d.text)
-    results = analyse_all(build_graph(t))
-    assert sorted(r.engaged for r in results) == sorted(tuple(sorted(s)) for s in _states(d))
-    for r in results:
-        e = expected_state(d, r.engaged)
-        where = f"state {r.engaged}: plantrain {r.kind} dof {r.dof}, expected {e.kind} dof {e.dof}"
-        assert (r.kind, r.dof) == (e.kind, e.dof), where
-        if e.kind != "drive":
-            assert r.ratio is None and r.ratio_exact is None, where
-            continue
-        assert _close(r.ratio, float(e.ratio)), f"{where}: ratio {r.ratio} vs {e.ratio}"
-        if d.exact:
-            assert r.ratio_exact == e.ratio, f"{where}: exact ratio {r.ratio_exact} vs {e.ratio}"
-        else:
-            assert r.ratio_exact is None
-        for body, mu in e.speeds.items():
-            got = r.speeds[body]
-            if mu is None:
-                assert got is None, f"{where}: {body} idle, plantrain gives {got}"
+def test_rigid_view_matches_willis_in_fractions():
+    """Every state of 100 random designs against the fractions oracle; the examples must
+    include every class, exact and floating drives, idle members, indeterminate drives and
+    open elements, or part of the comparison below would never run."""
+    seen: Counter[str] = Counter()
+
+    @_settings(100)
+    @given(designs())
+    def check(d: Design) -> None:
+        note(d.text)
+        t = loads(d.text)
+        results = analyse_all(build_graph(t))
+        assert sorted(r.engaged for r in results) == sorted(tuple(sorted(s)) for s in _states(d))
+        for r in results:
+            e = expected_state(d, r.engaged)
+            where = (
+                f"state {r.engaged}: plantrain {r.kind} dof {r.dof}, expected {e.kind} dof {e.dof}"
+            )
+            assert (r.kind, r.dof) == (e.kind, e.dof), where
+            seen[e.kind] += 1
+            if e.kind != "drive":
+                assert r.ratio is None and r.ratio_exact is None, where
+                continue
+            assert _close(r.ratio, float(e.ratio)), f"{where}: ratio {r.ratio} vs {e.ratio}"
+            seen["exact drive" if d.exact else "float drive"] += 1
+            if d.exact:
+                assert r.ratio_exact == e.ratio, (
+                    f"{where}: exact ratio {r.ratio_exact} vs {e.ratio}"
+                )
             else:
-                assert got is not None and _close(got, float(mu)), f"{where}: {body} {got} vs {mu}"
-        assert set(r.idle) == {b for b, mu in e.speeds.items() if mu is None}
-        for cid, (a, b) in d.clutches.items():
-            if cid not in r.engaged:
-                sa, sb = e.speeds[a], e.speeds[b]
-                want = None if sa is None or sb is None else float(sa - sb)
-                got = r.slips[cid]
-                assert (got is None) == (want is None) and (want is None or _close(got, want))
-        for bid, body in d.brakes.items():
-            if bid not in r.engaged:
-                want, got = e.speeds[body], r.slips[bid]
-                assert (got is None) == (want is None)
-                assert want is None or _close(got, float(want))
-        # unit input torque, lossless: output torque = ratio, the housing takes the rest
-        assert r.redundancy == e.rows - e.rank, where
-        assert r.indeterminate == (e.rows > e.rank)
-        assert _close(r.output_torque, float(e.ratio), rel=1e-6, abs_=1e-8), where
-        assert _close(r.housing_torque, 1 - float(e.ratio), rel=1e-6, abs_=1e-6), where
+                assert r.ratio_exact is None
+            for body, mu in e.speeds.items():
+                got = r.speeds[body]
+                if mu is None:
+                    assert got is None, f"{where}: {body} idle, plantrain gives {got}"
+                else:
+                    assert got is not None and _close(got, float(mu)), (
+                        f"{where}: {body} {got} vs {mu}"
+                    )
+            assert set(r.idle) == {b for b, mu in e.speeds.items() if mu is None}
+            seen["idle"] += bool(r.idle)
+            for cid, (a, b) in d.clutches.items():
+                if cid not in r.engaged:
+                    sa, sb = e.speeds[a], e.speeds[b]
+                    want = None if sa is None or sb is None else float(sa - sb)
+                    got = r.slips[cid]
+                    assert (got is None) == (want is None) and (want is None or _close(got, want))
+                    seen["clutch slip"] += want is not None
+            for bid, body in d.brakes.items():
+                if bid not in r.engaged:
+                    want, got = e.speeds[body], r.slips[bid]
+                    assert (got is None) == (want is None)
+                    assert want is None or _close(got, float(want))
+                    seen["brake slip"] += want is not None
+            # unit input torque, lossless: output torque = ratio, the housing takes the rest
+            assert r.redundancy == e.rows - e.rank, where
+            assert r.indeterminate == (e.rows > e.rank)
+            seen["indeterminate"] += r.indeterminate
+            assert _close(r.output_torque, float(e.ratio), rel=1e-6, abs_=1e-8), where
+            assert _close(r.housing_torque, 1 - float(e.ratio), rel=1e-6, abs_=1e-6), where
+
+    check()
+    wanted = ["tie-up", "neutral", "output-held", "drive", "exact drive", "float drive"]
+    wanted += ["idle", "indeterminate", "clutch slip", "brake slip"]
+    assert all(seen[k] > 0 for k in wanted), seen
 
 
 # --------------------------------------------------------------------------- 3. matrices, modes
@@ -566,25 +591,36 @@ def test_reduced_matrices_and_rigid_body_modes(d: Design):
 # --------------------------------------------------------------------------- 4. the CLI
 
 
-@_settings(12)
-@given(designs(extreme=True), st.data())
-def test_cli_modal_never_fails_internally(d: Design, data):
-    note(d.text)
-    states = list(_states(d))
-    picked = data.draw(st.lists(st.sampled_from(states), min_size=1, max_size=4, unique=True))
-    planets = data.draw(st.sampled_from(["lumped", "lumped", "individual"]))
-    with tempfile.TemporaryDirectory() as tmp:
-        path = Path(tmp) / "train.yaml"
-        path.write_text(d.text)
-        for state in picked:
-            for extra in ([], ["--json"]):
-                argv = ["modal", str(path), *_engage_args(state), "--planets", planets, *extra]
-                out, err = io.StringIO(), io.StringIO()
-                with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
-                    rc = cli_main(argv)
-                assert rc != 1, f"plantrain {' '.join(argv[2:])} exit 1:\n{err.getvalue()}"
-                if rc == 0:
-                    assert "rigid-body mode" in out.getvalue() or extra
+def test_cli_modal_never_fails_internally():
+    """`plantrain modal` on extreme random models exits 0 or refuses (2), never 1; most runs
+    succeed, and a successful one reports its rigid-body modes (text and JSON)."""
+    codes: Counter[int] = Counter()
+
+    @_settings(12)
+    @given(designs(extreme=True), st.data())
+    def check(d: Design, data) -> None:
+        note(d.text)
+        states = list(_states(d))
+        picked = data.draw(st.lists(st.sampled_from(states), min_size=1, max_size=4, unique=True))
+        planets = data.draw(st.sampled_from(["lumped", "lumped", "individual"]))
+        with tempfile.TemporaryDirectory() as tmp:
+            path = Path(tmp) / "train.yaml"
+            path.write_text(d.text)
+            for state in picked:
+                for extra in ([], ["--json"]):
+                    argv = ["modal", str(path), *_engage_args(state), "--planets", planets]
+                    out, err = io.StringIO(), io.StringIO()
+                    with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
+                        rc = cli_main([*argv, *extra])
+                    assert rc != 1, f"plantrain {' '.join(argv[2:])} exit 1:\n{err.getvalue()}"
+                    codes[rc] += 1
+                    if rc == 0 and extra:
+                        assert isinstance(json.loads(out.getvalue())["rigid_body_modes"], int)
+                    elif rc == 0:
+                        assert "rigid-body mode" in out.getvalue()
+
+    check()
+    assert codes[0] > codes[2], codes
 
 
 # --------------------------------------------------------------------------- 5. simulation
