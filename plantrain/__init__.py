@@ -20,7 +20,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from .drivetrain import Campbell, Drivetrain
+from .drivetrain import Drivetrain
 from .errors import ConfigError, ModelError, OutputError, PlantrainError, SolverError, TopologyError
 from .scenario import Scenario, load_scenario, simulate
 from .state import State
@@ -43,7 +43,6 @@ def loads(text: str, name: str = "<string>") -> Drivetrain:
 
 
 __all__ = [
-    "Campbell",
     "ConfigError",
     "Drivetrain",
     "ModelError",

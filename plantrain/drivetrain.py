@@ -34,7 +34,7 @@ from .state import State
 if TYPE_CHECKING:
     from matplotlib.figure import Figure
 
-    from .analysis.campbell import Crossing, MeshOrder
+    from .analysis.campbell import Campbell
     from .analysis.kinematics import GearTable, RigidModel
     from .structure.assembly import FullSystem
     from .structure.graph import MeshEdge
@@ -51,10 +51,9 @@ class Drivetrain:
     planets: PlanetModel = "lumped"
 
     def __post_init__(self) -> None:
-        if self.transmission._smap is None:  # built in code, never cross-checked
-            data = self.transmission.model_dump(mode="python", exclude_unset=True)
-            checked = type(self).from_dict(data).transmission
-            object.__setattr__(self, "transmission", checked)
+        from .config.schema import checked
+
+        checked(self.transmission)  # one built in code is cross-checked before any use
 
     # ------------------------------------------------------------------ construction
 
@@ -62,10 +61,9 @@ class Drivetrain:
     def from_dict(cls, data: Mapping[str, Any], source: str = "<dict>") -> Drivetrain:
         """A transmission built in code: the same checks as a file, errors as ConfigError
         naming the field path."""
-        from .config.io import SourceMap
-        from .config.schema import parse_transmission
+        from .config.schema import validate
 
-        return cls(parse_transmission(dict(data), SourceMap(source)))
+        return cls(validate(data, source))
 
     def with_changes(
         self, changes: Mapping[str, Any] | None = None, /, **fields: Any
@@ -192,11 +190,11 @@ class Drivetrain:
 
     def state(self, engaged: Iterable[str] = ()) -> State:
         """One clutch state by its engaged elements (any order)."""
-        from .structure.topology import _check_engaged
+        from .structure.topology import check_engaged
 
         if isinstance(engaged, str):
             engaged = (engaged,)
-        key = _check_engaged(self.graph(), engaged, known=self.elements)
+        key = check_engaged(self.graph(), engaged, known=self.elements)
         cache = self._cache("states")
         if key not in cache:
             cache[key] = State(self, key)
@@ -252,23 +250,15 @@ class Drivetrain:
         """Mesh orders, elastic frequencies and their crossings per gear over an input
         speed range [rpm]: the data of a Campbell diagram, not a picture. ``module`` [m]
         derives tooth counts where a mesh gives only radii (20° pressure angle)."""
-        from .analysis.campbell import crossings, mesh_orders
+        from .analysis.campbell import campbell
 
         if gears is None:
             table = self.gears()
-            chosen = [self.state(g.states[0]) for g in (*table.forward, *table.reverse)]
-            names = [g.name for g in (*table.forward, *table.reverse)]
+            named = [(g.name, self.state(g.states[0])) for g in (*table.forward, *table.reverse)]
         else:
-            chosen = [self.gear(g) for g in gears]
-            names = [str(g).upper() for g in gears]
-        lo_hi = (float(speed[0]), float(speed[1]))
-        out = []
-        for name, st in zip(names, chosen):
-            freqs = tuple(float(f) for f in st.modes(damped=False).frequencies_hz)
-            orders = tuple(mesh_orders(list(self.meshes), st.analysis, module))
-            found = tuple(crossings(list(orders), list(freqs), lo_hi, harmonics))
-            out.append(CampbellGear(name, st.engaged, st.ratio, freqs, orders, found))
-        return Campbell(lo_hi, harmonics, tuple(out))
+            named = [(str(g).upper(), self.gear(g)) for g in gears]
+        spectra = [(n, st.analysis, st.modes(damped=False).frequencies_hz) for n, st in named]
+        return campbell(self.meshes, spectra, speed, harmonics, module)
 
     def draw(self, engaged: Iterable[str] = (), ax: Any = None) -> Figure:
         """The topology drawn with ``engaged`` closed; into ``ax`` when given."""
@@ -276,24 +266,3 @@ class Drivetrain:
 
         key = () if not engaged else self.state(engaged).engaged
         return draw_topology(self.transmission, self.graph(), key, ax=ax)
-
-
-@dataclass(frozen=True)
-class CampbellGear:
-    """One gear's part of a Campbell diagram."""
-
-    gear: str
-    engaged: tuple[str, ...]
-    ratio: float | None
-    frequencies_hz: tuple[float, ...]
-    orders: tuple[MeshOrder, ...]
-    crossings: tuple[Crossing, ...]
-
-
-@dataclass(frozen=True)
-class Campbell:
-    """Mesh-order lines against elastic frequencies over an input speed range [rpm]."""
-
-    speed_rpm: tuple[float, float]
-    harmonics: int
-    gears: tuple[CampbellGear, ...]
