@@ -1,10 +1,10 @@
 """Time to enumerate and solve every clutch state (rigid view) of a large transmission: a chain
 of ``n_sets`` simple planetary sets with ``n_brakes`` brakes (default 200 sets, 10 brakes,
-1024 states), as ``plantrain modes`` runs it (``analyse_all``).
+1024 states), as ``plantrain gears`` runs it (``analyse_all``).
 
     python benchmarks/bench_large.py [--sets 200] [--brakes 10] [--repeat 5] [--radii]
     python benchmarks/bench_large.py --sample 3      # k states of each kind, for slow code
-    python benchmarks/bench_large.py --elements      # `modes` time against the element count
+    python benchmarks/bench_large.py --elements      # `gears` time against the element count
 
 The chain: the first ``n_brakes`` sets come in pairs that share their sun and their carrier,
 each ring with a brake (one brake of a pair engaged: a reduction, both: a tie-up, none: a
@@ -140,8 +140,8 @@ def hp8_graph(n_elements: int):
     return structure.build_graph(pt.loads(text, f"8hp70+{k}").transmission)
 
 
-def modes_run(g) -> float:
-    """Seconds for what ``plantrain modes`` computes: every state, the gear table, its text."""
+def gears_run(g) -> float:
+    """Seconds for what ``plantrain gears`` computes: every state, the gear table, its text."""
     t0 = time.perf_counter()
     results = analyse_all(g)
     table = gear_table(results)
@@ -159,14 +159,14 @@ def _times(fn, repeat: int) -> list[float]:
 
 
 def element_scan() -> None:
-    """Time ``modes`` against the element count, and where it would reach one minute."""
+    """Time ``gears`` against the element count, and where it would reach one minute."""
     for label, make, counts in (
         ("8HP70 + elements", hp8_graph, (10, 12, 14, 16)),
         ("200-set chain", lambda n: chain_graph(200, n), (10, 12, 14, 16)),
     ):
         for n in counts:
             g = make(n)
-            t = modes_run(g)
+            t = gears_run(g)
             per = t / 2**n
             reach = n + math.log2(60.0 / t)
             print(

@@ -33,7 +33,7 @@ import networkx as nx
 import numpy as np
 
 from ..config.schema import GROUND, Transmission
-from ..structure.topology import _check_engaged, element_ids, states
+from ..structure.topology import check_engaged, element_ids, states
 from .gears import Gear, GearTable, Shift, gear_table
 from .rigid import RigidModel, rigid_model
 
@@ -194,7 +194,7 @@ def analyse_state(rm: RigidModel, engaged: Iterable[str] = ()) -> StateResult:
     With tooth counts everywhere the class, dof and ratio are exact; otherwise they follow
     from floating null spaces with the tolerance ``_TOL`` on rows of orthonormal bases.
     """
-    on = _check_engaged(rm.graph, engaged, rm.element_ids)
+    on = check_engaged(rm.graph, engaged, rm.element_ids)
     d0 = rm.base_dof
     exact: Fraction | None = None
     if rm.exact:

@@ -2,7 +2,7 @@
 10-element transmission (1024 states: the 8HP70 with five extra brakes, one on each
 otherwise unheld member).
 
-    python benchmarks/bench_modes.py
+    python benchmarks/bench_gears.py
 """
 
 from __future__ import annotations
