@@ -65,11 +65,19 @@ class ClutchEdge:
     a: str
     b: str
 
+    @property
+    def kind(self) -> Literal["clutch"]:
+        return "clutch"
+
 
 @dataclass(frozen=True)
 class BrakeEdge:
     id: str
     body: str
+
+    @property
+    def kind(self) -> Literal["brake"]:
+        return "brake"
 
     @property
     def a(self) -> str:
