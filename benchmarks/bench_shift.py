@@ -31,9 +31,9 @@ from pathlib import Path
 import numpy as np
 from _timing import baseline, median_time, report
 
-from plantrain.config.scenario import SineTorque, load_scenario
-from plantrain.dynamics.reference import State, reference_solve, state_from_result
-from plantrain.dynamics.simulate import _Run, build_model, simulate
+from plantrain.config.scenario import load_scenario
+from plantrain.dynamics.reference import reference_solve
+from plantrain.dynamics.simulate import simulate
 
 ROOT = Path(__file__).resolve().parents[1]
 CHECK_SPAN = (0.0, 3.0)  # (b): the reference from rest over this stretch
@@ -41,46 +41,9 @@ WINDOW = (12.0, 13.0)  # (c)
 SECOND_GEAR = (13.0, 25.0)  # (b) with --full
 
 
-class _RunFrom(_Run):
-    """plantrain's own run (simulate._Run), started from a given state instead of rest."""
-
-    def __init__(self, model, state: State):
-        super().__init__(model, progress=False)
-        self.start = state
-
-    def initial_speeds(self) -> np.ndarray:
-        return self.start.omega.copy()
-
-    def _try_lock(self, theta, omega, t, locked, candidates, why="switch"):
-        if why == "start":  # the run starts from θ = 0: put the state's angles in
-            theta = self.start.theta.copy()
-        return super()._try_lock(theta, omega, t, locked, candidates, why)
-
-
-def plantrain_window(sc, tr, state: State, t0: float, t1: float):
-    """plantrain over [t0, t1] from ``state``: the scenario shifted by t0 (sine phases,
-    schedule), the initial brakes those of the state; times in the result are absolute."""
-
-    def shifted(spec):
-        if isinstance(spec, SineTorque):
-            return spec.model_copy(update={"phase": spec.phase + 360.0 * spec.frequency * t0})
-        return spec  # constant torques need no shift
-
-    sub = sc.model_copy(
-        update={
-            "duration": t1 - t0,
-            "initial_engaged": sorted(state.engaged),
-            "torques": [shifted(s) for s in sc.torques],
-            "schedule": [
-                ev.model_copy(update={"time": ev.time - t0})
-                for ev in sc.schedule
-                if t0 < ev.time <= t1
-            ],
-        }
-    )
-    r = _RunFrom(build_model(sub, tr), state).run()
-    r.t = r.t + t0
-    return r
+def state_at(sc, tr, t0: float):
+    """plantrain's own state at t0: the last sample of a run that ends there (exact)."""
+    return simulate(sc.model_copy(update={"duration": t0}), tr).snapshot(t0)
 
 
 def _worst(err: np.ndarray, t: np.ndarray, bodies: list[str]) -> str:
@@ -142,8 +105,8 @@ def main() -> None:
     if full:
         # the second gear from plantrain's state at its start: both references from there
         t0, t1 = SECOND_GEAR
-        start = state_from_result(simulate(sc.model_copy(update={"duration": t0}), tr), sc, t0)
-        own = plantrain_window(sc, tr, start, t0, t1)
+        start = state_at(sc, tr, t0)
+        own = simulate(sc, tr, t_span=(t0, t1), initial=start)
         second = {}
         for rtol in (1e-9, 1e-10):
             w0 = time.perf_counter()
@@ -157,11 +120,11 @@ def main() -> None:
 
     # (c) the window around the shift from the same state
     t0, t1 = WINDOW
-    start = state_from_result(simulate(sc.model_copy(update={"duration": t0}), tr), sc, t0)
+    start = state_at(sc, tr, t0)
     # interleaved, so that both see the same state of this noisy machine: three rounds of
     # one Radau run and seven plantrain runs, after a warm-up of each
     ref = reference_solve(sc, tr, WINDOW, rtol=1e-6, initial=start)
-    win = plantrain_window(sc, tr, start, t0, t1)
+    win = simulate(sc, tr, t_span=WINDOW, initial=start)
     ref_times, pt_times, rounds = [], [], []
     for _ in range(3):
         w0 = time.perf_counter()
@@ -170,7 +133,7 @@ def main() -> None:
         these = []
         for _ in range(7):
             w0 = time.perf_counter()
-            win = plantrain_window(sc, tr, start, t0, t1)
+            win = simulate(sc, tr, t_span=WINDOW, initial=start)
             these.append(time.perf_counter() - w0)
         pt_times += these
         rounds.append(ref_times[-1] / statistics.median(these))

@@ -29,6 +29,20 @@ from scipy.integrate import solve_ivp
 
 from plantrain.config.scenario import load_scenario
 from plantrain.dynamics import kernel as _kernel
+from plantrain.dynamics import levels as _levels
+from plantrain.dynamics.arrays import (
+    N_COUNTS,
+    N_ENERGY,
+    STATUS_NONFINITE,
+    BankArrays,
+    Drags,
+    Forcing,
+    Linear,
+    Meshes,
+    Settings,
+    Slips,
+    Tally,
+)
 from plantrain.dynamics.simulate import simulate
 from plantrain.errors import ModelError
 from plantrain.output.cli import main
@@ -185,9 +199,9 @@ def test_energy_rows_doubled_from_a_short_step_match_those_of_the_long_step():
     K = np.array([[k1, -k1, 0.0], [-k1, k1 + k2, -k2], [0.0, -k2, k2]])
     C = 1e-4 * K + np.diag([0.01, 0.0, 0.0])
     h, count = 1e-3, 10
-    steps, forms = _kernel.levels(K, C, 1 / m, h / 2**count, count)
+    steps, forms = _levels.levels(K, C, 1 / m, h / 2**count, count)
     for level in (0, 4, 7):
-        s_direct, f_direct = _kernel.levels(K, C, 1 / m, h / 2**level, 0)
+        s_direct, f_direct = _levels.levels(K, C, 1 / m, h / 2**level, 0)
         assert np.abs(forms[level] - f_direct[0]).max() <= 1e-11 * np.abs(f_direct[0]).max()
         assert np.abs(steps[level] - s_direct[0]).max() <= 1e-11 * np.abs(s_direct[0]).max()
 
@@ -332,27 +346,29 @@ def test_a_run_that_overflows_is_a_model_error(tmp_path, capsys, what):
 
 def test_the_compiled_loop_stops_at_the_first_step_that_is_not_finite():
     """A free body at 1.7e308 rad/s pushed on: the step's speed overflows. The loop stops
-    there (status 3), names the speed (index n + 0 of the state) and keeps the last finite
-    state; the step's end is returned as the position."""
+    there (STATUS_NONFINITE), names the speed (index n + 0 of the state) and keeps the last
+    finite state; the step's end is returned as the position."""
     h, levels, nh = 0.1, 4, 10
     kr, cr, minv = np.zeros((1, 1)), np.zeros((1, 1)), np.array([1.0])
-    steps = _kernel.step_levels(kr, cr, minv, h / 2**levels, levels)[None]
-    forms = _kernel.energy_levels(kr, cr, minv, h / 2**levels, levels)[None]
+    steps = _levels.step_levels(kr, cr, minv, h / 2**levels, levels)[None]
+    forms = _levels.energy_levels(kr, cr, minv, h / 2**levels, levels)[None]
     x = np.array([0.0, 1.7e308])
     fault = np.full(1, 7, dtype=np.int64)
     status, P, _, _ = _kernel.run(
-        x, 0, nh << levels, 1, 0,
-        np.array([0], dtype=np.int64), steps, np.zeros((1, 1)), np.zeros((1, 0, 2)),
-        np.zeros((1, 0)), forms, np.zeros((1, 1, 2)),
-        np.full((nh + 1, 1), 1e308), np.zeros((nh + 1, 0)), np.zeros((nh + 1, 0)),
-        np.zeros((nh + 1, 1)), np.zeros((nh + 1, 0)),
-        np.zeros((0, 1)), np.zeros(0), np.zeros(0), np.zeros(0, dtype=np.int64),
-        np.zeros((0, 1)), np.zeros(0), np.zeros(0), np.zeros(0, dtype=np.int64), np.zeros(0),
-        np.zeros((0, 0)), h, (1 << levels) * 10**6, 0, np.zeros((4, 2)), np.zeros(4),
-        np.zeros(5), 0, kr, cr, np.zeros(1), minv, np.zeros(0), np.zeros(0), 1.0, np.zeros(0),
-        np.zeros(2, dtype=np.int64), False, fault,
+        x, 0, nh << levels, 0, np.zeros(0, dtype=np.int64), False,
+        BankArrays(np.array([0], dtype=np.int64), steps, np.zeros((1, 1)),
+                   np.zeros((1, 0, 2)), np.zeros((1, 0)), forms, np.zeros((1, 1, 2))),
+        Forcing(np.full((nh + 1, 1), 1e308), np.zeros((nh + 1, 0)), np.zeros((nh + 1, 0)),
+                np.zeros((nh + 1, 1)), np.zeros((nh + 1, 0))),
+        Meshes(np.zeros((0, 1)), np.zeros(0), np.zeros(0), np.zeros(0), np.zeros(0)),
+        Slips(np.zeros((0, 1)), np.zeros(0), np.zeros(0)),
+        Drags(np.zeros(0, dtype=np.int64), np.zeros(0), np.zeros((0, 0))),
+        Linear(kr, cr, np.zeros(1), minv, 1.0),
+        Settings(h, 0, (1 << levels) * 10**6, 0),
+        Tally(np.zeros((4, 2)), np.zeros(4), np.zeros(N_ENERGY),
+              np.zeros(N_COUNTS, dtype=np.int64), np.zeros(0), fault),
     )  # fmt: skip
-    assert status == 3 and P == 1 << levels
+    assert status == STATUS_NONFINITE and P == 1 << levels
     assert fault[0] == 1
     assert x.tolist() == [0.0, 1.7e308]
 

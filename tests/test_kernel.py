@@ -13,6 +13,21 @@ import numpy as np
 import pytest
 
 from plantrain.dynamics import kernel as _kernel
+from plantrain.dynamics import levels as _levels
+from plantrain.dynamics.arrays import (
+    COUNT_TRIED,
+    N_COUNTS,
+    N_ENERGY,
+    STATUS_END,
+    BankArrays,
+    Drags,
+    Forcing,
+    Linear,
+    Meshes,
+    Settings,
+    Slips,
+    Tally,
+)
 
 
 def _graze(eps: float, phase: float) -> tuple[int, np.ndarray]:
@@ -28,28 +43,29 @@ def _graze(eps: float, phase: float) -> tuple[int, np.ndarray]:
     patterns = (0, 1, -1)
     steps, forms = (np.array([
         f(kr + (kb[0] if p else 0.0), cr, minv, h / 2**levels, levels) for p in patterns
-    ]) for f in (_kernel.step_levels, _kernel.energy_levels))  # fmt: skip
+    ]) for f in (_levels.step_levels, _levels.energy_levels))  # fmt: skip
     kcs = np.array([np.hstack([kr + (kb[0] if p else 0.0), cr]) for p in patterns])
     uconst = np.array([[kb[0] * p * b] for p in patterns])
     a = b * (1 + eps)
     x = np.array([a * np.sin(phase), a * w * np.cos(phase)])
     nh = 200
-    counts = np.zeros(2, dtype=np.int64)
+    counts = np.zeros(N_COUNTS, dtype=np.int64)
     status, P, _, _ = _kernel.run(
-        x, 0, nh << levels, 1, 0,
-        np.array([p + 1 for p in patterns], dtype=np.int64), steps, uconst,
-        np.zeros((3, 0, 2)), np.zeros((3, 0)), forms, kcs,
-        np.zeros((nh + 1, 1)), np.zeros((nh + 1, 0)), np.zeros((nh + 1, 0)),
-        np.zeros((nh + 1, 1)), np.zeros((nh + 1, 0)),
-        np.ones((1, 1)), np.zeros(1), np.array([b]), np.zeros(1, dtype=np.int64),
-        np.zeros((0, 1)), np.zeros(0), np.zeros(0), np.zeros(0, dtype=np.int64), np.zeros(0),
-        np.zeros((0, 0)), h,
-        (1 << levels) * 10**6, 0, np.zeros((4, 2)), np.zeros(4), np.zeros(5), 4,
-        kr, cr, np.zeros(1), minv, kb, cb, np.sqrt(w * w + kb[0]), np.zeros(1), counts, False,
-        np.zeros(1, dtype=np.int64),
+        x, 0, nh << levels, 0, np.zeros(1, dtype=np.int64), False,
+        BankArrays(np.array([p + 1 for p in patterns], dtype=np.int64), steps, uconst,
+                   np.zeros((3, 0, 2)), np.zeros((3, 0)), forms, kcs),
+        Forcing(np.zeros((nh + 1, 1)), np.zeros((nh + 1, 0)), np.zeros((nh + 1, 0)),
+                np.zeros((nh + 1, 1)), np.zeros((nh + 1, 0))),
+        Meshes(np.ones((1, 1)), np.zeros(1), np.array([b]), kb, cb),
+        Slips(np.zeros((0, 1)), np.zeros(0), np.zeros(0)),
+        Drags(np.zeros(0, dtype=np.int64), np.zeros(0), np.zeros((0, 0))),
+        Linear(kr, cr, np.zeros(1), minv, np.sqrt(w * w + kb[0])),
+        Settings(h, 4, (1 << levels) * 10**6, 0),
+        Tally(np.zeros((4, 2)), np.zeros(4), np.zeros(N_ENERGY), counts, np.zeros(1),
+              np.zeros(1, dtype=np.int64)),
     )  # fmt: skip
-    assert status == 0 and P == nh << levels
-    return int(counts[0]), x
+    assert status == STATUS_END and P == nh << levels
+    return int(counts[COUNT_TRIED]), x
 
 
 @pytest.mark.parametrize("eps", [1e-10, 1e-9, 1e-8])

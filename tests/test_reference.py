@@ -25,7 +25,7 @@ import pytest
 import yaml
 
 from plantrain.config.scenario import load_scenario
-from plantrain.dynamics.reference import reference_solve, state_from_result
+from plantrain.dynamics.reference import reference_solve
 from plantrain.dynamics.simulate import simulate
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -55,7 +55,7 @@ def window(request, tmp_path_factory):
     t0, t1 = WINDOWS[request.param]
     sc, tr = _scenario(tmp_path_factory.mktemp(request.param), t1, stop_at=t0)
     r = simulate(sc, tr)
-    ref = reference_solve(sc, tr, (t0, t1), rtol=1e-9, initial=state_from_result(r, sc, t0))
+    ref = reference_solve(sc, tr, (t0, t1), rtol=1e-9, initial=r.snapshot(t0))
     sel = (r.t >= t0 - 1e-9) & (r.t <= t1 + 1e-9)
     assert np.allclose(r.t[sel], ref.t, atol=1e-12, rtol=0)
     peak = float(np.abs(r.omega).max())  # the peak speed of the run up to the window's end
@@ -82,6 +82,7 @@ def test_speed_ratio_of_the_held_set(window):
     name, t, w_pt, w_ref, bodies, _ = window
     i_in, i_out = bodies.index("su1"), bodies.index("cu2")
     held_2 = t < 12.5 - 1e-9
+    checked = []
     for label, w in (("plantrain", w_pt), ("reference", w_ref)):
         moving = np.abs(w[:, i_in]) > 0.3 * np.abs(w[:, i_in]).max()
         for part, expected in ((held_2, RATIO_SET2), (~held_2, RATIO_SET1)):
@@ -92,6 +93,11 @@ def test_speed_ratio_of_the_held_set(window):
             assert np.median(ratio) == pytest.approx(expected, rel=1e-3), (name, label)
             # rattle spreads it: 95 % of the moving samples within 2 %
             assert np.quantile(np.abs(ratio / expected - 1), 0.95) < 0.02, (name, label)
+            checked.append((label, expected))
+    # the reversal runs in ring 2's gear; the shift's window moves in ring 1's (it stands
+    # still from 12.449 s to the shift)
+    gears = {"reversal": [RATIO_SET2], "shift": [RATIO_SET1]}[name]
+    assert checked == [(label, g) for label in ("plantrain", "reference") for g in gears], checked
 
 
 def test_breakaway_from_rest(tmp_path):

@@ -26,6 +26,7 @@ so those runs use ``sample_rate = 1/(2·step)`` (a record every step) and soft m
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from pathlib import Path
 
@@ -35,7 +36,7 @@ import yaml
 
 from plantrain import ConfigError
 from plantrain.config.scenario import load_scenario
-from plantrain.dynamics.simulate import simulate
+from plantrain.dynamics.simulate import build_model, simulate, simulate_model
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -55,17 +56,17 @@ def _index(r) -> dict[str, int]:
     return {b: i for i, b in enumerate(r.bodies)}
 
 
-_LOSS_KEYS = ("damping", "slip_friction", "clutch_slip", "friction", "drag", "impacts")
+_LOSS_KEYS = ("damping", "clutch_slip", "friction", "drag", "impacts")
 
 
 def _dissipated(e: dict) -> float:
-    """Every loss term (the slip loss is one key, slip_friction, or two, clutch_slip and
-    friction, depending on the version)."""
-    return sum(e[k] for k in _LOSS_KEYS if k in e)
+    """Every loss term; a missing one is a KeyError, not a zero."""
+    return sum(e[k] for k in _LOSS_KEYS)
 
 
 def _slip(e: dict) -> float:
-    return sum(e.get(k, 0.0) for k in ("slip_friction", "clutch_slip", "friction"))
+    """The slip losses: of friction clutches and brakes, and of the bodies' friction."""
+    return e["clutch_slip"] + e["friction"]
 
 
 # A simple set: input shaft → sun, carrier → output shaft, a ring brake and a ring–carrier
@@ -230,14 +231,13 @@ def _lossy_run(tmp_path, backlash: float, h: float):
 
 @pytest.mark.parametrize("backlash", [0.0, 1e-4], ids=["no-backlash", "backlash"])
 def test_energy_balance_with_losses(tmp_path, backlash):
-    """source work = stored_final − stored_initial + every loss; holds to ~1e-4 of the source
-    work at step 1e-4 (1e-3 asserted)."""
+    """source work = stored_final − stored_initial + every loss, 1e-3 of the source work
+    asserted; the balance error the result reports is that difference, every term in it."""
     r = _lossy_run(tmp_path, backlash, 1e-4)
     e = r.energy
     assert e["source_work"] > 10.0 and _slip(e) > 1.0 and e["damping"] > 1.0 and e["drag"] > 0
     closing = e["source_work"] - (e["stored_final"] - e["stored_initial"] + _dissipated(e))
     assert abs(closing) < 1e-3 * e["source_work"]
-    assert abs(e["balance_error"]) < 1e-3 * e["source_work"]
     assert closing == pytest.approx(e["balance_error"], abs=1e-9 * e["source_work"])
 
 
@@ -264,10 +264,8 @@ def test_energy_terms_from_the_samples(tmp_path):
     cap = np.where(t < 0.3, 0.0, np.where(t < 0.7, CAP * on, CAP * off))
     clutch = trap(cap * np.abs(w["r"] - w["c"]), t)
     body = trap(0.3 * np.abs(w["in"]) + 0.5 * np.abs(w["out"]), t)  # a stuck body has ω = 0
-    assert _slip(e) == pytest.approx(clutch + body, rel=1e-3)
-    if "clutch_slip" in e:
-        assert e["clutch_slip"] == pytest.approx(clutch, rel=1e-3)
-        assert e["friction"] == pytest.approx(body, rel=1e-3)
+    assert e["clutch_slip"] == pytest.approx(clutch, rel=1e-3)
+    assert e["friction"] == pytest.approx(body, rel=1e-3)
 
     sp, rp = _mesh_deflections(r, om)
     power = NPL * c * (sp**2 + rp**2)
@@ -786,3 +784,113 @@ def test_input_speed_alone_fills_the_drive_state(tmp_path, element, model):
     expected = {"in": w_in, "s": w_in, "p": wp, "c": wc, "r": wr, "out": wc}
     got = dict(zip(r.bodies, r.omega[0]))
     assert got == pytest.approx(expected, rel=1e-12, abs=1e-12)
+
+
+# --------------------------------------------------------------------------- 8. models and runs
+
+
+def _same(r1, r2) -> None:
+    """Two results identical to the bit."""
+    assert np.array_equal(r1.t, r2.t)
+    assert np.array_equal(r1.theta, r2.theta) and np.array_equal(r1.omega, r2.omega)
+    assert r1.engaged == r2.engaged and r1.events == r2.events
+    assert r1.energy == r2.energy and r1.phases == r2.phases
+
+
+def test_one_model_simulated_twice_gives_identical_results(tmp_path):
+    """The model is not changed by a run (the friction clutch's apply and release times are
+    the run's): the lossy run, with its clutch filling, slipping, locking and releasing,
+    twice from one model, and once more from a model built afresh."""
+    r = _lossy_run(tmp_path, 1e-4, 1e-4)
+    sc, t = load_scenario(tmp_path / "scenario.yaml")
+    model = build_model(sc, t)
+    first, second = simulate_model(model), simulate_model(model)
+    assert _events(first, "release", "C_rc") and _events(first, "lock", "C_rc")
+    _same(first, second)
+    _same(first, r)
+
+
+def test_a_result_does_not_change_when_another_run_is_computed(tmp_path):
+    """A result is read-only, and another run (on another model) leaves it as it was."""
+    (tmp_path / "a").mkdir()
+    (tmp_path / "b").mkdir()
+    r = _clutch_run(tmp_path / "a")
+    kept = (r.t.copy(), r.theta.copy(), r.omega.copy(), dict(r.energy), list(r.events))
+    _clutch_run(tmp_path / "b", drive=3.0 * TC)
+    assert np.array_equal(r.t, kept[0]) and np.array_equal(r.theta, kept[1])
+    assert np.array_equal(r.omega, kept[2])
+    assert r.energy == kept[3] and list(r.events) == kept[4]
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        r.t = r.t + 1.0  # type: ignore[misc]
+    with pytest.raises(ValueError):
+        r.omega[0, 0] = 1.0
+
+
+def test_a_window_from_a_snapshot_continues_the_run(tmp_path):
+    """The friction clutch run of section 3 with a fill ramp of 0.1 s, stopped at 0.15 s
+    (an empty schedule entry there), halfway up the ramp while it slips: the state there,
+    run on to the end, gives the run's own samples (at the same absolute times), the same
+    lock and the same slip loss; the ramp is carried over with the state (at full capacity
+    from 0.15 s the clutch would lock 24 ms sooner)."""
+    t_stop, h, fill = 0.15, 1e-4, 0.1
+    sc = {
+        "duration": 0.7,
+        "step": h,
+        "initial_speeds": {"a": W0, "b": 0.0},
+        "elements": {"C": {"model": "friction", "capacity": TC, "fill_time": fill}},
+        "schedule": [{"time": T1, "engage": ["C"]}, {"time": t_stop}],
+    }
+    full = _run(tmp_path, _two(I1, I2), sc)
+    start = full.snapshot(t_stop)
+    assert start.t == pytest.approx(t_stop, abs=1e-12) and start.engaged == {"C"}
+    assert start.ramps["C"].t_on == pytest.approx(T1)
+    scenario, train = load_scenario(tmp_path / "scenario.yaml")
+    part = simulate(scenario, train, t_span=(t_stop, 0.7), initial=start)
+    late = full.t >= t_stop - 1e-12
+    assert np.array_equal(part.t, full.t[late])
+    np.testing.assert_allclose(part.omega, full.omega[late], rtol=0, atol=1e-9 * W0)
+    np.testing.assert_allclose(part.theta, full.theta[late], rtol=0, atol=1e-9 * W0)
+    locks = _events(full, "lock", "C")
+    assert len(locks) == 1 and _events(part, "lock", "C") == [pytest.approx(locks[0], abs=h / 2**9)]
+    assert locks[0] == pytest.approx(T1 + fill / 2 + T_SLIP, abs=2 * h)  # J(s) of section 3
+    slip_after = full.energy["clutch_slip"] - _clutch_energy_before(full, t_stop)
+    assert part.energy["clutch_slip"] == pytest.approx(slip_after, rel=1e-6)
+    assert part.energy["stored_initial"] == pytest.approx(
+        0.5 * (I1 * start.omega[0] ** 2 + I2 * start.omega[1] ** 2), rel=1e-12
+    )
+
+
+def _clutch_energy_before(r, t: float) -> float:
+    """The clutch slip loss of the two-inertia run up to t, from its samples: the kinetic
+    energy lost (no spring stores any, no torque acts)."""
+    k = int(np.argmin(np.abs(r.t - t)))
+    return 0.5 * I1 * W0**2 - 0.5 * (I1 * r.omega[k, 0] ** 2 + I2 * r.omega[k, 1] ** 2)
+
+
+def test_a_window_without_a_snapshot_starts_from_the_scenario_state(tmp_path):
+    """``t_span`` alone: the scenario's start state at t0, its schedule and torques at
+    absolute time. A free body under a step torque (1 N·m from 0.05 s) from 0.02 to 0.1 s:
+    at rest until 0.05 s, then ω = τ·(t − 0.05)/I."""
+    r = _run(
+        tmp_path,
+        _two(I1, I2, clutch=False),
+        {"duration": 0.2, "step": 1e-4,
+         "torques": [{"type": "step", "body": "a", "time": 0.05, "after": 1.0}]},
+    )  # fmt: skip
+    sc, t = load_scenario(tmp_path / "scenario.yaml")
+    part = simulate(sc, t, t_span=(0.02, 0.1))
+    assert part.t[0] == pytest.approx(0.02) and part.t[-1] == pytest.approx(0.1)
+    np.testing.assert_allclose(part.t, r.t[(r.t >= 0.02 - 1e-12) & (r.t <= 0.1 + 1e-12)])
+    expected = np.maximum(part.t - 0.05, 0.0) / I1
+    np.testing.assert_allclose(part.speed("a"), expected, rtol=0, atol=1e-4 / I1)
+    assert part.energy["source_work"] == pytest.approx(0.5 * I1 * expected[-1] ** 2, rel=1e-9)
+
+
+@pytest.mark.parametrize("span", [(0.1, 0.05), (-0.1, 0.1), (0.0, 0.8)])
+def test_a_window_outside_the_scenario_is_refused(tmp_path, span):
+    r = _clutch_run(tmp_path)
+    sc, t = load_scenario(tmp_path / "scenario.yaml")
+    with pytest.raises(ValueError, match="t_span"):
+        simulate(sc, t, t_span=span)
+    with pytest.raises(ValueError, match="initial state"):
+        simulate(sc, t, t_span=(0.2, 0.3), initial=r.snapshot(0.1))

@@ -1,4 +1,4 @@
-"""The step matrices of the time simulation (plantrain.dynamics.simulate.System.levels).
+"""The step matrices of the time simulation (plantrain.dynamics.systems.System.levels).
 
 The angles of a run reach hundreds of radians while the mesh deflections that decide
 contact are 10⁻⁷ rad, so the matrices must move a rigid rotation without deflecting the
@@ -17,7 +17,8 @@ import pytest
 from plantrain.analysis.linalg import null_space
 from plantrain.config.scenario import load_scenario
 from plantrain.dynamics.expm import expm
-from plantrain.dynamics.simulate import Mode, System, build_model
+from plantrain.dynamics.model import build_model
+from plantrain.dynamics.systems import LockSet, System
 
 ROOT = Path(__file__).resolve().parents[1]
 LEVELS = 12
@@ -27,8 +28,8 @@ LEVELS = 12
 def system():
     sc, tr = load_scenario(ROOT / "configs" / "paper_section4.yaml")
     model = build_model(sc, tr)
-    mode = Mode(model, frozenset({"C_ru2"}), frozenset())
-    return System(model, mode, (1,) * len(model.band), 2e-4)
+    lock_set = LockSet(model, frozenset({"C_ru2"}), frozenset())
+    return System(model, lock_set, (1,) * len(model.band), 2e-4)
 
 
 def _rigid_states(system):

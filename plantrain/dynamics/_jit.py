@@ -64,7 +64,8 @@ def njit(*args: Any, **kwargs: Any) -> Callable:
             if _fallback is None:  # the first refusal: try a private temporary folder
                 path = _private_folder()
                 if path is not None:
-                    config.CACHE_DIR = path
+                    # numba's options are set on its config module at import: mypy sees none
+                    config.CACHE_DIR = path  # type: ignore[attr-defined]
                     try:
                         compiled = numba.njit(*args, **kwargs)(fn)
                     except RuntimeError as exc:

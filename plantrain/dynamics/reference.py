@@ -1,12 +1,14 @@
 """A second, independent integrator of the time-simulation model, with scipy's ``solve_ivp``.
 
-It solves the model of :mod:`plantrain.dynamics.simulate` (same matrices, from ``build_model``),
+It solves the model of :mod:`plantrain.dynamics.model` (same matrices, from ``build_model``),
 
     M θ̈ + C_lin θ̇ + K_lin θ + Rbᵀ F_b(θ, θ̇) = τ_src(t) + τ_friction,
 
 but with a general-purpose adaptive ODE solver (Radau by default) instead of exact
-piecewise-linear stepping, so that each can check the other. None of simulate.py's stepping,
-event location or state mapping is used.
+piecewise-linear stepping, so that each can check the other. What both build the same way
+is shared: the model, the matrices of a contact pattern (``contact_matrices``), the start
+state and the output grid (``start``). None of plantrain's stepping, event location or
+state mapping is used.
 
 The run is cut into *phases* in which the right-hand side is smooth (in fact linear):
 
@@ -30,20 +32,21 @@ from __future__ import annotations
 import time as _time
 from dataclasses import dataclass, field
 from functools import partial
+from typing import Any
 
 import numpy as np
 from scipy.integrate import solve_ivp
 
-from ..analysis.kinematics import analyse_state, rigid_model
 from ..config.scenario import ConstantTorque, Scenario, SineTorque, VehicleLoad
 from ..config.schema import Transmission
 from ..structure.graph import edges_of
-from .simulate import Model, SimulationResult, build_model
+from .model import Model, build_model, contact_matrices
+from .reference_phase import EDGE, Phase, constant
+from .start import Snapshot, initial_snapshot, output_grid
 
 _JAC_METHODS = ("Radau", "BDF", "LSODA")
 _SPAN = 0.01  # [s] longest phase: the angles are counted afresh from each phase's start
 _TINY = 1e-12  # [s] a gap this short to the next stop is rounding, not a step
-_EDGE = 1e-9  # contact events fire at b·(1 ± _EDGE): a hysteresis far below any deflection
 
 
 @dataclass
@@ -71,21 +74,16 @@ class Reference:
     stats: dict[str, float]
 
 
-def state_from_result(r: SimulationResult, sc: Scenario, t0: float) -> State:
-    """The state of a plantrain run at its output sample nearest t0.
-
-    A body with Coulomb friction counts as stuck when its speed there is zero, which is how
-    plantrain reports a stuck body. Output samples are interpolated between plantrain's
-    records, so for an exact state take the last sample of a run that ends at t0, or put an
-    empty schedule entry (``{time: t0}``) in the scenario: the run then stops on t0."""
-    i = int(np.argmin(np.abs(r.t - t0)))
+def _state(model: Model, sc: Scenario, snap: Snapshot) -> State:
+    """The reference's state for a snapshot: a body with Coulomb friction counts as stuck
+    when its speed is zero, which is how plantrain reports a stuck body."""
     friction = {f.body for f in sc.friction if f.static > 0}
     friction |= {ld.body for ld in sc.loads if isinstance(ld, VehicleLoad) and ld.rolling > 0}
     return State(
-        theta=r.theta[i].copy(),
-        omega=r.omega[i].copy(),
-        engaged=frozenset(r.engaged[i].split("+")) - {"-"},
-        stuck=frozenset(b for b in friction if abs(r.omega[i, r.bodies.index(b)]) < 1e-12),
+        theta=snap.theta.copy(),
+        omega=snap.omega.copy(),
+        engaged=frozenset(snap.engaged),
+        stuck=frozenset(b for b in friction if abs(snap.omega[model.index[b]]) < 1e-12),
     )
 
 
@@ -97,7 +95,7 @@ def reference_solve(
     rtol: float = 1e-9,
     atol: float | np.ndarray | None = None,
     max_step: float | None = None,
-    initial: State | None = None,
+    initial: Snapshot | State | None = None,
     contact_events: bool = True,
     t_eval: np.ndarray | None = None,
 ) -> Reference:
@@ -108,21 +106,28 @@ def reference_solve(
     about b/r, the angle of the backlash band). ``max_step`` defaults to 1/50 of the period of
     the fastest sine torque: in a stuck phase nothing moves for the step control to follow,
     and a longer step could pass over the whole excursion of a holding torque beyond T_s.
-    ``initial`` is the state at t_span[0] (see :func:`state_from_result`); without it the run
-    starts at t = 0 as plantrain's does (θ = 0, the scenario's initial speeds and engaged
-    elements). With ``contact_events=False`` the backlash contact is taken from the
-    state inside the right-hand side (piecewise RHS, no events on δ = ±b): simpler, but the
-    solver then steps over the force jumps of the contact damping. ``t_eval`` replaces the
+    ``initial`` is the state at t_span[0] (a plantrain run's ``result.snapshot(t0)``, or a
+    reference's ``final``; without ``t_span`` a snapshot's run goes from its time to the
+    end); without it the run starts as plantrain's does (θ = 0, the scenario's initial
+    speeds and engaged elements). With ``contact_events=False`` the backlash contact is taken
+    from the state inside the right-hand side (piecewise RHS, no events on δ = ±b): simpler,
+    but the solver then steps over the force jumps of the contact damping. ``t_eval`` replaces the
     output grid (samples are taken from the dense output).
     """
     model = build_model(sc, t)
     _check_supported(model, sc)
-    t0, t1 = t_span if t_span is not None else (0.0, sc.duration)
-    state = initial if initial is not None else _initial_state(model, sc)
+    if t_span is None:
+        t_span = (initial.t if isinstance(initial, Snapshot) else 0.0, sc.duration)
+    t0, t1 = t_span
+    if initial is None:  # the scenario's start, every friction body a candidate to stick
+        start = initial_snapshot(model, t0)
+        state = State(start.theta, start.omega, start.engaged)
+    else:
+        state = initial if isinstance(initial, State) else _state(model, sc, initial)
     if max_step is None:
         freqs = [s.frequency for s in sc.torques if isinstance(s, SineTorque)]
         max_step = 1.0 / (50 * max(freqs)) if freqs else np.inf
-    run = _Integrator(model, method, rtol, atol, max_step, contact_events)
+    run = Integrator(model, method, rtol, atol, max_step, contact_events)
     if t_eval is not None:
         run.grid = np.asarray(t_eval, float)
     return run.run(state, t0, t1)
@@ -145,120 +150,7 @@ def _check_supported(model: Model, sc: Scenario) -> None:
             raise NotImplementedError(f"'{spec.type}' torques are not in the reference")
 
 
-def _initial_state(model: Model, sc: Scenario) -> State:
-    """At rest or at the given initial speeds (the input alone fills the others
-    kinematically, as in plantrain), θ = 0, the initial brakes engaged."""
-    engaged = frozenset(sc.initial_engaged)
-    omega = np.zeros(len(model.names))
-    given = dict(sc.initial_speeds)
-    tr = model.transmission
-    if set(given) == {tr.input}:
-        r = analyse_state(rigid_model(model.graph), sorted(engaged))
-        if r.is_drive and not r.idle:
-            given = {name: mu * given[tr.input] for name, mu in r.speeds.items()}
-    for name, value in given.items():
-        omega[model.index[name]] = value
-    return State(np.zeros(len(model.names)), omega, engaged)
-
-
-class _Phase:
-    """One phase: the linear system over the free coordinates, y = [θ_free − θ_free(t_a),
-    ω_free] (angles counted from the phase start t_a),
-
-        ẏ = J·y + [0; (τ_src(t)[free] + c) / m],
-
-    for a fixed set of held bodies, contact pattern and slip directions, and its events.
-
-    Counting the angles from the phase start keeps the right-hand side free of rounding
-    noise: K·θ with absolute angles of tens of rad cancels to a few N·m from terms of 10⁷, and
-    that noise, evaluated afresh at every Newton iterate, stalls Radau below rtol ≈ 1e-8; as
-    a constant part of c it is a fixed bias of the order of 1e-9 N·m instead."""
-
-    def __init__(self, run: _Integrator, theta, omega, held: set, pattern: tuple, slip: dict):
-        model = run.model
-        self.run, self.held, self.pattern, self.slip = run, held, pattern, slip
-        n = len(model.names)
-        self.free = free = np.array([i for i in range(n) if model.names[i] not in held], int)
-        self.nf = nf = len(free)
-        self.theta_start = theta.copy()
-        K, C, tau = run.linear_parts(pattern, slip)
-        self.m = model.m[free]
-        self.c = tau[free] - K[free] @ theta
-        self.Kff, self.Cff = K[np.ix_(free, free)], C[np.ix_(free, free)]
-        self.jac = _jacobian(self.Kff, self.Cff, self.m)
-        self.y0 = np.concatenate([np.zeros(nf), omega[free]])
-        self.events, self.actions = [], []
-        self._build_events()
-
-    def full(self, y: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """Angles and speeds of every body from the phase state."""
-        theta = self.theta_start.copy()
-        theta[self.free] += y[: self.nf]
-        omega = np.zeros_like(theta)
-        omega[self.free] = y[self.nf :]
-        return theta, omega
-
-    def rhs(self, t: float, y: np.ndarray) -> np.ndarray:
-        q, v = y[: self.nf], y[self.nf :]
-        if self.run.contact_events:
-            f = self.run.source(t)[self.free] + self.c - self.Kff @ q - self.Cff @ v
-        else:  # the contact pattern from the state: piecewise RHS
-            f = self.run.net_torque(t, *self.full(y), None, self.slip)[self.free]
-        return np.concatenate([v, f / self.m])
-
-    def jacobian(self, t: float, y: np.ndarray) -> np.ndarray:
-        """The Jacobian of the piecewise RHS (``contact_events=False``)."""
-        theta, omega = self.full(y)
-        K, C, _ = self.run.linear_parts(self.run.pattern_of(theta, omega), self.slip)
-        f = self.free
-        return _jacobian(K[np.ix_(f, f)], C[np.ix_(f, f)], self.m)
-
-    def _add(self, fn, direction: float, action: tuple) -> None:
-        fn.terminal, fn.direction = True, direction
-        self.events.append(fn)
-        self.actions.append(action)
-
-    def _build_events(self) -> None:
-        model, run = self.run.model, self.run
-        if run.contact_events:
-            for j, s in enumerate(self.pattern):
-                r_free = model.Rb[j, self.free]
-                off = model.Rb[j] @ self.theta_start
-                b, eta = model.band[j], _EDGE * model.band[j]
-
-                def gap(t, y, r=r_free, off=off, *, edge):  # δ − edge
-                    return r @ y[: self.nf] + off - edge
-
-                # each edge is crossed at ±η from it, so a phase that starts on the edge it
-                # has just crossed (to rounding) starts 2η clear of its own exit event
-                if s == 0:  # in the dead band: contact at +b or at −b
-                    self._add(partial(gap, edge=b + eta), 1.0, ("contact", j, 1))
-                    self._add(partial(gap, edge=-b - eta), -1.0, ("contact", j, -1))
-                else:  # in contact: back into the band
-                    self._add(partial(gap, edge=s * (b - eta)), -float(s), ("contact", j, 0))
-        pos = {model.names[i]: k for k, i in enumerate(self.free)}
-        for body, s in self.slip.items():
-            k = self.nf + pos[body]
-            self._add(lambda t, y, k=k: y[k], -float(s), ("stop", body))
-        for body, t_s in run.static.items():
-            if body in self.held and body not in run.brake_held:  # stuck
-
-                def excess(t, y, body=body, t_s=t_s):
-                    return abs(run.holding(t, *self.full(y), self.pattern, self.slip, body)) - t_s
-
-                self._add(excess, 1.0, ("break", body))
-
-
-def _constant(value, t, y):
-    return value
-
-
-def _jacobian(K: np.ndarray, C: np.ndarray, m: np.ndarray) -> np.ndarray:
-    n = len(m)
-    return np.block([[np.zeros((n, n)), np.eye(n)], [-K / m[:, None], -C / m[:, None]]])
-
-
-class _Integrator:
+class Integrator:
     """The run: the model's torques, and the loop over phases, events and scheduled stops."""
 
     def __init__(self, model: Model, method, rtol, atol, max_step, contact_events):
@@ -271,8 +163,7 @@ class _Integrator:
         self._contact: dict[tuple, tuple] = {}
         self._sources = [(model.index[s.body], s) for s in model.sources]
         sc = model.scenario
-        grid = np.arange(0.0, sc.duration + 0.5 / sc.sample_rate, 1.0 / sc.sample_rate)
-        self.grid = grid[grid <= sc.duration + 1e-12]  # plantrain's output grid
+        self.grid = output_grid(sc, 0.0, sc.duration)  # plantrain's output grid
         self.events: list[tuple[float, str, str]] = []
 
     # -- the model
@@ -293,7 +184,7 @@ class _Integrator:
         m = self.model
         out = []
         for d, v, b in zip(m.Rb @ theta, m.Rb @ omega, m.band):
-            e = _EDGE * b
+            e = EDGE * b
             if d > b + e or (d > b - e and v > 0):
                 out.append(1)
             elif d < -b - e or (d < -b + e and v < 0):
@@ -306,13 +197,7 @@ class _Integrator:
         """K, C and the constant torque over every body for a contact pattern and slip
         directions: net torque = τ_src(t) + τ0 − K·θ − C·ω."""
         if pattern not in self._contact:
-            m = self.model
-            p = np.array(pattern, float)
-            c = p != 0
-            Rc = m.Rb[c]
-            K = m.K_lin + (Rc.T * m.kb[c]) @ Rc
-            C = m.C_lin + (Rc.T * m.cb[c]) @ Rc
-            self._contact[pattern] = (K, C, Rc.T @ (m.kb[c] * p[c] * m.band[c]))
+            self._contact[pattern] = tuple(contact_matrices(self.model, pattern))
         K, C, g = self._contact[pattern]
         tau = g.copy()
         for body, s in slip.items():
@@ -364,7 +249,7 @@ class _Integrator:
                 omega[[model.index[b] for b in self.brake_held]] = 0.0
                 stuck, slip = self._settle(t, theta, omega, pattern, stuck, slip, candidates)
                 candidates = set()
-                ph = _Phase(self, theta, omega, self.brake_held | stuck, pattern, slip)
+                ph = Phase(self, theta, omega, self.brake_held | stuck, pattern, slip)
                 t_seg = min(t_stop, t + _SPAN)
                 sol = self._solve(ph, t, t_seg, first_step)
                 status, t_end = sol.status, sol.t[-1]
@@ -412,7 +297,7 @@ class _Integrator:
                  "wall_s": _time.perf_counter() - wall}  # fmt: skip
         return Reference(grid, out_th, out_om, self.events, final, stats)
 
-    def _solve(self, ph: _Phase, t: float, t_stop: float, first_step: float | None):
+    def _solve(self, ph: Phase, t: float, t_stop: float, first_step: float | None):
         atol = self.atol
         if atol is None:
             atol = np.concatenate([np.full(ph.nf, 1e-3 * self.rtol), np.full(ph.nf, self.rtol)])
@@ -420,9 +305,9 @@ class _Integrator:
             atol = np.asarray(atol, float).reshape(2, -1)[:, ph.free].ravel()
         kw = {}
         if self.method in _JAC_METHODS:
-            jac = ph.jac if self.contact_events else ph.jacobian
+            jac: Any = ph.jac if self.contact_events else ph.jacobian
             if self.method == "LSODA" and not callable(jac):  # LSODA takes a function only
-                jac = partial(_constant, jac)
+                jac = partial(constant, jac)
             kw["jac"] = jac
         if first_step is not None:  # carry the step size over a restart without an event
             kw["first_step"] = min(first_step, t_stop - t)
