@@ -171,46 +171,48 @@ def _log_uniform(lo: float, hi: float):
 CENTRAL = ("sun", "carrier", "ring")
 
 
-@st.composite
-def designs(draw, max_sets: int = 4, max_elements: int = 5, extreme: bool = False) -> Design:
-    """A random valid transmission. ``extreme`` widens the physical values far beyond real
-    gearboxes (inertias 1e-8–10 kg·m², mesh stiffness 1e3–1e11 N/m, damping to 1e8 N·s/m,
-    overdamped modes among them): analyses that must not break get those too."""
-    n_sets = draw(st.integers(1, max_sets))
-    inertia = _log_uniform(1e-8, 10.0) if extreme else _log_uniform(1e-5, 1e-1)
-    mesh_k = _log_uniform(1e3, 1e11) if extreme else _log_uniform(1e7, 1e9)
-    mesh_c = (
-        st.one_of(st.just(0.0), _log_uniform(1.0, 1e8))
-        if extreme
-        else st.sampled_from([0.0, 100.0, 820.0, 2000.0])
-    )
-    shaft_c = st.sampled_from([0.0, 1.0, 1e3, 1e6] if extreme else [0.0, 0.5, 2.0, 10.0])
-    bodies: list[dict] = []
-    body_ids: list[str] = []
-    sets: list[dict] = []
-    centrals: list[str] = []  # central members (sun, carrier, ring), in order
-    set_of: dict[str, set[int]] = {}  # central member -> the sets it belongs to
-    links: list[dict] = []
-    shafts: list[dict] = []
-    d = Design(data={}, bodies=body_ids)
+class _Builder:
+    """The pieces of one random design as they are drawn (in a fixed order, so derandomized
+    runs see the same examples), and the YAML mapping they make."""
 
-    def new_body(bid: str, kind: str) -> str:
-        bodies.append({"id": bid, "kind": kind, "inertia": draw(inertia)})
-        body_ids.append(bid)
+    def __init__(self, draw, extreme: bool) -> None:
+        self.draw = draw
+        self.inertia = _log_uniform(1e-8, 10.0) if extreme else _log_uniform(1e-5, 1e-1)
+        self.mesh_k = _log_uniform(1e3, 1e11) if extreme else _log_uniform(1e7, 1e9)
+        self.mesh_c = (
+            st.one_of(st.just(0.0), _log_uniform(1.0, 1e8))
+            if extreme
+            else st.sampled_from([0.0, 100.0, 820.0, 2000.0])
+        )
+        self.shaft_c = st.sampled_from([0.0, 1.0, 1e3, 1e6] if extreme else [0.0, 0.5, 2.0, 10.0])
+        self.bodies: list[dict] = []
+        self.sets: list[dict] = []
+        self.centrals: list[str] = []  # central members (sun, carrier, ring), in order
+        self.set_of: dict[str, set[int]] = {}  # central member -> the sets it belongs to
+        self.links: list[dict] = []
+        self.shafts: list[dict] = []
+        self.d = Design(data={}, bodies=[])
+
+    def new_body(self, bid: str, kind: str) -> str:
+        self.bodies.append({"id": bid, "kind": kind, "inertia": self.draw(self.inertia)})
+        self.d.bodies.append(bid)
         return bid
 
-    def add_shaft(a: str, b: str) -> None:
-        shafts.append(
+    def add_shaft(self, a: str, b: str) -> None:
+        self.shafts.append(
             {
-                "id": f"k{len(shafts) + 1}",
+                "id": f"k{len(self.shafts) + 1}",
                 "between": [a, b],
-                "stiffness": draw(_log_uniform(1e3, 1e6)),
-                "damping": draw(shaft_c),
+                "stiffness": self.draw(_log_uniform(1e3, 1e6)),
+                "damping": self.draw(self.shaft_c),
             }
         )
-        d.joins.append((a, b))
+        self.d.joins.append((a, b))
 
-    for k in range(1, n_sets + 1):
+    def add_set(self, k: int) -> None:
+        """Set k: simple or double-pinion, by teeth or radii, joined to the sets before it by
+        a link, a shaft or a shared member."""
+        draw = self.draw
         double = draw(st.integers(0, 3)) == 0
         z_s = draw(st.integers(12, 60))
         shared: tuple[str, str] | None = None  # (role, existing body)
@@ -218,37 +220,14 @@ def designs(draw, max_sets: int = 4, max_elements: int = 5, extreme: bool = Fals
         if k > 1:
             joint = draw(st.sampled_from(["link", "shaft", "share"]))
             if joint == "share":
-                shared = (draw(st.sampled_from(CENTRAL)), draw(st.sampled_from(centrals)))
+                shared = (draw(st.sampled_from(CENTRAL)), draw(st.sampled_from(self.centrals)))
         members: dict[str, str] = {}
         for role in CENTRAL:
             if shared is not None and shared[0] == role:
                 members[role] = shared[1]
             else:
-                members[role] = new_body(f"{role[0]}{k}", role)
-        if double:
-            z_i, z_o = draw(st.integers(10, 30)), draw(st.integers(10, 30))
-            z_r = z_s + 2 * (z_i + z_o)
-            teeth = {"sun": z_s, "planet_inner": z_i, "planet_outer": z_o, "ring": z_r}
-            pi, po = new_body(f"pi{k}", "planet"), new_body(f"po{k}", "planet")
-            roles = {"sun": members["sun"], "planet_inner": pi, "planet_outer": po}
-            roles["ring"] = members["ring"]
-            c = members["carrier"]
-            d.meshes += [
-                _mesh_eq(members["sun"], z_s, pi, z_i, c, internal=False),
-                _mesh_eq(pi, z_i, po, z_o, c, internal=False),
-                _mesh_eq(members["ring"], z_r, po, z_o, c, internal=True),
-            ]
-        else:
-            z_p = draw(st.integers(10, 40))
-            z_r = z_s + 2 * z_p
-            teeth = {"sun": z_s, "planet": z_p, "ring": z_r}
-            p = new_body(f"p{k}", "planet")
-            roles = {"sun": members["sun"], "planet": p, "ring": members["ring"]}
-            c = members["carrier"]
-            d.meshes += [
-                _mesh_eq(members["sun"], z_s, p, z_p, c, internal=False),
-                _mesh_eq(members["ring"], z_r, p, z_p, c, internal=True),
-            ]
+                members[role] = self.new_body(f"{role[0]}{k}", role)
+        teeth, roles = self._gears(k, double, z_s, members)
         ps: dict = {
             "id": f"set{k}",
             "type": "double-pinion" if double else "simple",
@@ -260,7 +239,7 @@ def designs(draw, max_sets: int = 4, max_elements: int = 5, extreme: bool = Fals
         if draw(st.integers(0, 3)) == 0:  # base radii instead of teeth
             alpha = math.radians(20.0)
             ps["radii"] = {r: module * z * math.cos(alpha) / 2 for r, z in teeth.items()}
-            d.exact = False
+            self.d.exact = False
         else:
             ps["teeth"] = teeth
             ps["module"] = module
@@ -268,77 +247,126 @@ def designs(draw, max_sets: int = 4, max_elements: int = 5, extreme: bool = Fals
             names = ["sun_planet", "planet_planet", "ring_planet"] if double else None
             names = names or ["sun_planet", "ring_planet"]
             ps["meshes"] = {
-                name: {"stiffness": draw(mesh_k), "damping": draw(mesh_c)} for name in names
+                name: {"stiffness": draw(self.mesh_k), "damping": draw(self.mesh_c)}
+                for name in names
             }
-        sets.append(ps)
+        self.sets.append(ps)
         mine = [members[r] for r in CENTRAL]
         if joint in ("link", "shaft"):
             a = draw(st.sampled_from(mine))
-            b = draw(st.sampled_from(centrals))
+            b = draw(st.sampled_from(self.centrals))
             if joint == "link":
-                links.append({"id": f"L{len(links) + 1}", "between": [a, b]})
-                d.joins.append((a, b))
+                self.links.append({"id": f"L{len(self.links) + 1}", "between": [a, b]})
+                self.d.joins.append((a, b))
             else:
-                add_shaft(a, b)
+                self.add_shaft(a, b)
         for bid in mine:
-            if bid not in set_of:
-                centrals.append(bid)
-            set_of.setdefault(bid, set()).add(k - 1)
+            if bid not in self.set_of:
+                self.centrals.append(bid)
+            self.set_of.setdefault(bid, set()).add(k - 1)
 
-    # extra permanent links between members of different sets, now and then one to ground
-    pairs = [
-        (a, b)
-        for a, b in itertools.combinations(centrals, 2)
-        if not set_of[a] & set_of[b]
-        and [a, b] not in [lk["between"] for lk in links]
-        and [b, a] not in [lk["between"] for lk in links]
-    ]
-    if pairs:
-        for a, b in draw(st.lists(st.sampled_from(pairs), max_size=2, unique=True)):
-            links.append({"id": f"L{len(links) + 1}", "between": [a, b]})
-            d.joins.append((a, b))
-    if draw(st.integers(0, 9)) == 0:
-        a = draw(st.sampled_from(centrals))
-        links.append({"id": f"L{len(links) + 1}", "between": [a, GROUND]})
-        d.joins.append((a, GROUND))
+    def _gears(
+        self, k: int, double: bool, z_s: int, members: dict[str, str]
+    ) -> tuple[dict[str, int], dict[str, str]]:
+        """Set k's planets, tooth counts and mesh equations: (teeth, member of each role)."""
+        draw, c = self.draw, members["carrier"]
+        if double:
+            z_i, z_o = draw(st.integers(10, 30)), draw(st.integers(10, 30))
+            z_r = z_s + 2 * (z_i + z_o)
+            pi, po = self.new_body(f"pi{k}", "planet"), self.new_body(f"po{k}", "planet")
+            self.d.meshes += [
+                _mesh_eq(members["sun"], z_s, pi, z_i, c, internal=False),
+                _mesh_eq(pi, z_i, po, z_o, c, internal=False),
+                _mesh_eq(members["ring"], z_r, po, z_o, c, internal=True),
+            ]
+            teeth = {"sun": z_s, "planet_inner": z_i, "planet_outer": z_o, "ring": z_r}
+            roles = {"sun": members["sun"], "planet_inner": pi, "planet_outer": po}
+            return teeth, roles | {"ring": members["ring"]}
+        z_p = draw(st.integers(10, 40))
+        z_r = z_s + 2 * z_p
+        p = self.new_body(f"p{k}", "planet")
+        self.d.meshes += [
+            _mesh_eq(members["sun"], z_s, p, z_p, c, internal=False),
+            _mesh_eq(members["ring"], z_r, p, z_p, c, internal=True),
+        ]
+        return {"sun": z_s, "planet": z_p, "ring": z_r}, {
+            "sun": members["sun"],
+            "planet": p,
+            "ring": members["ring"],
+        }
 
-    # input and output on two different members, or on shafts springing from them
-    m_in = draw(st.sampled_from(centrals))
-    m_out = draw(st.sampled_from([c for c in centrals if c != m_in]))
-    ends = {}
-    for end, member in (("in", m_in), ("out", m_out)):
-        if draw(st.integers(0, 2)) == 0:
-            ends[end] = new_body(f"{end}_shaft", "shaft")
-            add_shaft(ends[end], member)
-        else:
-            ends[end] = member
+    def add_links(self) -> None:
+        """Extra permanent links between members of different sets, now and then one to
+        ground."""
+        between = [lk["between"] for lk in self.links]
+        pairs = [
+            (a, b)
+            for a, b in itertools.combinations(self.centrals, 2)
+            if not self.set_of[a] & self.set_of[b]
+            and [a, b] not in between
+            and [b, a] not in between
+        ]
+        if pairs:
+            for a, b in self.draw(st.lists(st.sampled_from(pairs), max_size=2, unique=True)):
+                self.links.append({"id": f"L{len(self.links) + 1}", "between": [a, b]})
+                self.d.joins.append((a, b))
+        if self.draw(st.integers(0, 9)) == 0:
+            a = self.draw(st.sampled_from(self.centrals))
+            self.links.append({"id": f"L{len(self.links) + 1}", "between": [a, GROUND]})
+            self.d.joins.append((a, GROUND))
 
-    # shift elements: clutches between two members (any sets), brakes on members
-    clutch_pairs = list(itertools.combinations(centrals, 2))
-    chosen = draw(st.lists(st.sampled_from(clutch_pairs), max_size=3, unique=True))
-    held = draw(
-        st.lists(
-            st.sampled_from(centrals), max_size=min(3, max_elements - len(chosen)), unique=True
-        )
-    )
-    clutches = []
-    for i, (a, b) in enumerate(chosen, 1):
-        clutches.append({"id": f"C{i}", "between": [a, b]})
-        d.clutches[f"C{i}"] = (a, b)
-    brakes = []
-    for i, b in enumerate(held, 1):
-        brakes.append({"id": f"B{i}", "body": b})
-        d.brakes[f"B{i}"] = b
+    def ends(self) -> dict[str, str]:
+        """Input and output on two different members, or on shafts springing from them."""
+        m_in = self.draw(st.sampled_from(self.centrals))
+        m_out = self.draw(st.sampled_from([c for c in self.centrals if c != m_in]))
+        ends = {}
+        for end, member in (("in", m_in), ("out", m_out)):
+            if self.draw(st.integers(0, 2)) == 0:
+                ends[end] = self.new_body(f"{end}_shaft", "shaft")
+                self.add_shaft(ends[end], member)
+            else:
+                ends[end] = member
+        return ends
 
+    def elements(self, max_elements: int) -> tuple[list[dict], list[dict]]:
+        """Shift elements: clutches between two members (any sets), brakes on members."""
+        clutch_pairs = list(itertools.combinations(self.centrals, 2))
+        chosen = self.draw(st.lists(st.sampled_from(clutch_pairs), max_size=3, unique=True))
+        room = min(3, max_elements - len(chosen))
+        held = self.draw(st.lists(st.sampled_from(self.centrals), max_size=room, unique=True))
+        clutches = []
+        for i, (a, b) in enumerate(chosen, 1):
+            clutches.append({"id": f"C{i}", "between": [a, b]})
+            self.d.clutches[f"C{i}"] = (a, b)
+        brakes = []
+        for i, b in enumerate(held, 1):
+            brakes.append({"id": f"B{i}", "body": b})
+            self.d.brakes[f"B{i}"] = b
+        return clutches, brakes
+
+
+@st.composite
+def designs(draw, max_sets: int = 4, max_elements: int = 5, extreme: bool = False) -> Design:
+    """A random valid transmission. ``extreme`` widens the physical values far beyond real
+    gearboxes (inertias 1e-8–10 kg·m², mesh stiffness 1e3–1e11 N/m, damping to 1e8 N·s/m,
+    overdamped modes among them): analyses that must not break get those too."""
+    n_sets = draw(st.integers(1, max_sets))
+    b = _Builder(draw, extreme)
+    for k in range(1, n_sets + 1):
+        b.add_set(k)
+    b.add_links()
+    ends = b.ends()
+    clutches, brakes = b.elements(max_elements)
+    d = b.d
     d.data = {
         "title": f"random transmission of {n_sets} planetary sets",
         "input": ends["in"],
         "output": ends["out"],
-        "bodies": bodies,
-        "planetary_sets": sets,
-        "mesh_defaults": {"stiffness": draw(mesh_k), "damping": draw(mesh_c)},
+        "bodies": b.bodies,
+        "planetary_sets": b.sets,
+        "mesh_defaults": {"stiffness": draw(b.mesh_k), "damping": draw(b.mesh_c)},
     }
-    for key, items in (("shafts", shafts), ("links", links)):
+    for key, items in (("shafts", b.shafts), ("links", b.links)):
         if items:
             d.data[key] = items
     if clutches:
