@@ -24,7 +24,7 @@ import yaml
 
 import plantrain as pt
 from plantrain import structure
-from plantrain.analysis.campbell import crossings, mesh_orders, teeth_from_radius
+from plantrain.analysis.campbell import campbell, crossings, mesh_orders, teeth_from_radius
 from plantrain.analysis.kinematics import analyse_state, rigid_model
 from plantrain.analysis.modal import mac, modes
 from plantrain.config.schema import Transmission
@@ -625,6 +625,24 @@ def test_crossings_at_60_f_over_h_order(toothed):
         assert c.speed_rpm == pytest.approx(rpm, rel=1e-12)
         assert (c.harmonic, c.mode, c.owner) == (h, mode, "ps")
         assert c.frequency_hz == freqs[mode - 1]
+
+
+def test_campbell_data_of_one_gear(toothed):
+    """campbell() gathers one gear's orders and crossings (the same as the two functions
+    give) with its range and harmonics in a frozen result."""
+    g, state = toothed
+    freqs = [1000.0, 2500.0]
+    c = campbell(edges_of(g, "mesh"), [("1", state, freqs)], (0, 3000), harmonics=3, module=1.5e-3)
+    assert c.speed_rpm == (0.0, 3000.0) and c.harmonics == 3
+    (gear,) = c.gears
+    assert (gear.gear, gear.engaged, gear.frequencies_hz) == ("1", ("B",), (1000.0, 2500.0))
+    assert gear.ratio == pytest.approx(1 + ZR / ZS, rel=1e-12)
+    (o,) = gear.orders
+    assert o.owner == "ps" and o.order == pytest.approx(ZR / (1 + ZR / ZS), rel=1e-12)
+    assert gear.crossings == tuple(crossings([o], freqs, (0.0, 3000.0), harmonics=3))
+    assert len(gear.crossings) == 4
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        c.harmonics = 2  # type: ignore[misc]
 
 
 def test_crossings_with_the_sets_own_modes(toothed):
