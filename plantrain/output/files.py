@@ -1,6 +1,6 @@
 """Writing result files without harming what the user already has.
 
-An output is refused when it is one of the files the command read (``modes x.yaml --csv
+An output is refused when it is one of the files the command read (``gears x.yaml --csv
 x.yaml`` would otherwise replace the transmission with a table), and it is written to a
 temporary file in the same folder and renamed over the target only when complete, so an
 interrupted run leaves the old file whole.
@@ -14,8 +14,12 @@ import tempfile
 from collections.abc import Iterable, Iterator
 from contextlib import contextmanager, suppress
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from ..errors import OutputError
+
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
 
 
 def _same(a: Path, b: Path) -> bool:
@@ -87,3 +91,11 @@ def replacing(path: str | Path) -> Iterator[Path]:
         with suppress(OSError):
             tmp.unlink()
         raise
+
+
+def save_figure(fig: Figure, path: str | Path) -> None:
+    """Write a matplotlib figure (its format from the suffix) and release it."""
+    import matplotlib.pyplot as plt
+
+    fig.savefig(path)
+    plt.close(fig)

@@ -1,21 +1,26 @@
-"""Pictures: the transmission graph in the style of the paper's Figs. 3 and 4.
+"""The transmission graph drawn in the style of the paper's Figs. 3 and 4.
 
 Bodies are nodes, one column per planetary set (ring on top, planets, carrier, sun at the
 bottom); gear meshes are dashed, shafts, links and planet bearings (revolute pairs) solid,
 clutches and brakes drawn with their id; engaged elements are red and the bodies they merge
-share a colour; held bodies are dark. matplotlib is imported here only, so the rest of the
-package does not need it.
+share a colour; held bodies are dark. matplotlib is imported by these functions only, so the
+rest of the package does not need it; no backend is chosen here (the command line does that).
 """
 
 from __future__ import annotations
 
-from pathlib import Path
+from collections.abc import Iterable
+from typing import TYPE_CHECKING, Any
 
 import networkx as nx
 
-from ..config.schema import GROUND
+from ..config.schema import GROUND, Transmission
 from ..structure.graph import coordinates_of, edges_of
-from ..structure.topology import merge
+from ..structure.topology import Topology, merge
+
+if TYPE_CHECKING:
+    from matplotlib.axes import Axes
+    from matplotlib.figure import Figure
 
 _Y = {
     "ring": 3.0,
@@ -29,10 +34,21 @@ _Y = {
     "sun_long": 0.3,
 }
 _PALETTE = ["#4c9be8", "#f2a93b", "#6cc46c", "#c77dd8", "#e8d44c", "#53c8c8", "#e87c9b"]
+_ON, _OFF = ("#d62728", 3.0), ("#1f77b4", 1.5)  # colour and width of engaged and open elements
+
+Position = dict[str, tuple[float, float]]
 
 
-def _layout(t, g: nx.MultiGraph) -> dict[str, tuple[float, float]]:
-    pos: dict[str, tuple[float, float]] = {}
+def figure_of(ax: Axes) -> Figure:
+    """The figure holding ``ax``: the top one when ``ax`` is in a subfigure."""
+    from matplotlib.figure import Figure
+
+    fig = ax.figure
+    return fig if isinstance(fig, Figure) else fig.figure
+
+
+def _layout(t: Transmission, g: nx.MultiGraph) -> Position:
+    pos: Position = {}
     col = 0.0
     for ps in t.planetary_sets:
         for role, body in ps.members.items():
@@ -57,26 +73,20 @@ def _layout(t, g: nx.MultiGraph) -> dict[str, tuple[float, float]]:
     return pos
 
 
-def draw_topology(t, g: nx.MultiGraph, engaged=(), path: str | Path | None = None):
-    """Draw the graph of ``t`` with ``engaged`` highlighted; save to ``path`` (SVG, PNG, PDF)."""
-    import matplotlib
+class _Sketch:
+    """Lines between laid-out bodies and ground symbols, drawn into one axes."""
 
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    def __init__(self, ax: Axes, pos: Position):
+        self.ax, self.pos = ax, pos
 
-    topo = merge(g, engaged)
-    on = set(topo.engaged)
-    pos = _layout(t, g)
-    width = max(x for x, _ in pos.values()) + 1.5
-    fig, ax = plt.subplots(figsize=(max(6.0, 1.6 * width), 5.2))
+    def line(self, a: str, b: str, **kw: Any) -> None:
+        (xa, ya), (xb, yb) = self.pos[a], self.pos[b]
+        self.ax.plot([xa, xb], [ya, yb], zorder=1, **kw)
 
-    def line(a, b, **kw):
-        (xa, ya), (xb, yb) = pos[a], pos[b]
-        ax.plot([xa, xb], [ya, yb], zorder=1, **kw)
-
-    def ground_at(a, label, color, lw):
+    def ground_at(self, a: str, label: str, color: str, lw: float) -> None:
         """A hatched ground symbol above a top body, below a bottom one, beside the rest."""
-        x, y = pos[a]
+        ax = self.ax
+        x, y = self.pos[a]
         if 0.5 <= y <= 1.5:  # carriers: to the left, clear of the column's meshes
             gx = x - 0.55
             ax.plot([x, gx], [y, y], color=color, lw=lw, zorder=1)
@@ -95,30 +105,37 @@ def draw_topology(t, g: nx.MultiGraph, engaged=(), path: str | Path | None = Non
             ax.plot([x0, x0 + 0.08], [gy, gy + dy], color="k", lw=0.8)
         ax.annotate(label, (x + 0.05, (y + gy) / 2), fontsize=8, color=color)
 
+
+def _draw_fixed(sk: _Sketch, g: nx.MultiGraph) -> None:
+    """Meshes (with their planets' bearings), shafts and links."""
     for m in edges_of(g, "mesh"):
-        line(m.gear_a, m.gear_b, color="0.35", ls="--", lw=1.2)
+        sk.line(m.gear_a, m.gear_b, color="0.35", ls="--", lw=1.2)
         if m.carrier is not None:
             for planet in (m.gear_a, m.gear_b):
                 if g.nodes[planet]["kind"] == "planet":
-                    line(planet, m.carrier, color="0.35", lw=1.0)
+                    sk.line(planet, m.carrier, color="0.35", lw=1.0)
     for s in edges_of(g, "shaft"):
         if s.b == GROUND or s.a == GROUND:
-            ground_at(s.a if s.b == GROUND else s.b, s.id, "0.2", 2.0)
+            sk.ground_at(s.a if s.b == GROUND else s.b, s.id, "0.2", 2.0)
         else:
-            line(s.a, s.b, color="0.2", lw=2.5)
-            xa, ya = pos[s.a]
-            xb, yb = pos[s.b]
-            ax.annotate(s.id, ((xa + xb) / 2, (ya + yb) / 2 + 0.08), fontsize=7, ha="center")
+            sk.line(s.a, s.b, color="0.2", lw=2.5)
+            xa, ya = sk.pos[s.a]
+            xb, yb = sk.pos[s.b]
+            sk.ax.annotate(s.id, ((xa + xb) / 2, (ya + yb) / 2 + 0.08), fontsize=7, ha="center")
     for lk in edges_of(g, "link"):
         if GROUND in (lk.a, lk.b):
-            ground_at(lk.a if lk.b == GROUND else lk.b, lk.id, "0.2", 2.5)
+            sk.ground_at(lk.a if lk.b == GROUND else lk.b, lk.id, "0.2", 2.5)
         else:
-            line(lk.a, lk.b, color="0.2", lw=3.0)
+            sk.line(lk.a, lk.b, color="0.2", lw=3.0)
+
+
+def _draw_elements(sk: _Sketch, g: nx.MultiGraph, on: set[str]) -> None:
+    """Clutches as arcs between their bodies, brakes as ground symbols; engaged ones red."""
     for c in edges_of(g, "clutch"):
-        color, lw = ("#d62728", 3.0) if c.id in on else ("#1f77b4", 1.5)
-        (xa, ya), (xb, yb) = pos[c.a], pos[c.b]
+        color, lw = _ON if c.id in on else _OFF
+        (xa, ya), (xb, yb) = sk.pos[c.a], sk.pos[c.b]
         rad = 0.35 if abs(xa - xb) > 0.1 else 0.25
-        ax.annotate(
+        sk.ax.annotate(
             "",
             (xb, yb),
             (xa, ya),
@@ -131,13 +148,16 @@ def draw_topology(t, g: nx.MultiGraph, engaged=(), path: str | Path | None = Non
             },
             zorder=1,
         )
-        ax.annotate(
+        sk.ax.annotate(
             c.id, ((xa + xb) / 2 + 0.2, (ya + yb) / 2), fontsize=8, color=color, weight="bold"
         )
     for b in edges_of(g, "brake"):
-        color, lw = ("#d62728", 3.0) if b.id in on else ("#1f77b4", 1.5)
-        ground_at(b.body, b.id, color, lw)
+        color, lw = _ON if b.id in on else _OFF
+        sk.ground_at(b.body, b.id, color, lw)
 
+
+def _draw_bodies(sk: _Sketch, t: Transmission, g: nx.MultiGraph, topo: Topology) -> None:
+    """Body nodes (merged groups share a colour, held bodies dark) and the in/out marks."""
     colour = {}
     k = 0
     for grp in topo.groups:
@@ -146,10 +166,10 @@ def draw_topology(t, g: nx.MultiGraph, engaged=(), path: str | Path | None = Non
                 colour[name] = _PALETTE[k % len(_PALETTE)]
             k += 1
     for name in coordinates_of(g):
-        x, y = pos[name]
+        x, y = sk.pos[name]
         face = "0.3" if name in topo.held else colour.get(name, "white")
-        ax.scatter([x], [y], s=520, c=face, edgecolors="k", zorder=3)
-        ax.annotate(
+        sk.ax.scatter([x], [y], s=520, c=face, edgecolors="k", zorder=3)
+        sk.ax.annotate(
             name,
             (x, y),
             ha="center",
@@ -158,13 +178,17 @@ def draw_topology(t, g: nx.MultiGraph, engaged=(), path: str | Path | None = Non
             zorder=4,
             color="white" if name in topo.held else "k",
         )
-    marks = [t.input, t.output]
-    for name, label in zip(marks, ["in", "out"]):
-        x, y = pos[name]
-        ax.annotate(
+    for name, label in zip([t.input, t.output], ["in", "out"]):
+        x, y = sk.pos[name]
+        sk.ax.annotate(
             label, (x - 0.42, y + 0.12), fontsize=8, color="#2ca02c", weight="bold", zorder=5
         )
-    title = t.title + "\nengaged: " + (", ".join(topo.engaged) or "none")
+
+
+def _frame(ax: Axes, pos: Position, title: str) -> None:
+    """Title, limits around the nodes, no axes, and the legend of line styles."""
+    from matplotlib.lines import Line2D
+
     ax.set_title(title, fontsize=10)
     xs = [x for x, _ in pos.values()]
     ys = [y for _, y in pos.values()]
@@ -173,83 +197,35 @@ def draw_topology(t, g: nx.MultiGraph, engaged=(), path: str | Path | None = Non
     ax.set_axis_off()
     ax.set_aspect("equal")
     handles = [
-        plt.Line2D([], [], color="0.35", ls="--", label="gear mesh"),
-        plt.Line2D([], [], color="0.2", lw=2.5, label="shaft / revolute pair"),
-        plt.Line2D([], [], color="#1f77b4", ls=":", label="open clutch / brake"),
-        plt.Line2D([], [], color="#d62728", lw=3, label="engaged"),
+        Line2D([], [], color="0.35", ls="--", label="gear mesh"),
+        Line2D([], [], color="0.2", lw=2.5, label="shaft / revolute pair"),
+        Line2D([], [], color="#1f77b4", ls=":", label="open clutch / brake"),
+        Line2D([], [], color="#d62728", lw=3, label="engaged"),
     ]
     ax.legend(
         handles=handles, loc="upper left", bbox_to_anchor=(1.0, 1.0), fontsize=8, frameon=False
     )
-    fig.tight_layout()
-    if path is not None:
-        fig.savefig(path)
-        plt.close(fig)
+
+
+def draw_topology(
+    t: Transmission, g: nx.MultiGraph, engaged: Iterable[str] = (), ax: Axes | None = None
+) -> Figure:
+    """The graph ``g`` of ``t`` with ``engaged`` closed, into ``ax`` or a new figure sized to
+    the transmission; the figure is returned, to show or save."""
+    topo = merge(g, engaged)
+    pos = _layout(t, g)
+    made = ax is None
+    if ax is None:
+        import matplotlib.pyplot as plt
+
+        width = max(x for x, _ in pos.values()) + 1.5
+        _, ax = plt.subplots(figsize=(max(6.0, 1.6 * width), 5.2))
+    sk = _Sketch(ax, pos)
+    _draw_fixed(sk, g)
+    _draw_elements(sk, g, set(topo.engaged))
+    _draw_bodies(sk, t, g, topo)
+    _frame(ax, pos, t.title + "\nengaged: " + (", ".join(topo.engaged) or "none"))
+    fig = figure_of(ax)
+    if made:
+        fig.tight_layout()
     return fig
-
-
-def plot_mode_shapes(t, m, path) -> None:
-    """Bar chart of each elastic mode's shape over the bodies (mass-normalised)."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-    import numpy as np
-
-    n = len(m.omega)
-    cols = min(n, 3)
-    rows = max(1, -(-n // cols))
-    fig, axes = plt.subplots(rows, cols, figsize=(4.2 * cols, 2.6 * rows), squeeze=False)
-    x = np.arange(len(m.bodies))
-    for k in range(rows * cols):
-        ax = axes[k // cols][k % cols]
-        if k >= n:
-            ax.set_axis_off()
-            continue
-        shape = m.body_shapes[:, k]
-        shape = shape / np.abs(shape).max()
-        ax.bar(x, shape, color=["#d62728" if v < 0 else "#1f77b4" for v in shape])
-        ax.set_xticks(x, m.bodies, rotation=90, fontsize=6)
-        ax.set_ylim(-1.1, 1.1)
-        ax.axhline(0, color="k", lw=0.5)
-        ax.set_title(f"mode {k + 1}: {m.frequencies_hz[k]:.1f} Hz", fontsize=8)
-    fig.suptitle(f"{t.title}\nengaged: {', '.join(m.engaged) or 'none'}", fontsize=9)
-    fig.tight_layout()
-    fig.savefig(path)
-    plt.close(fig)
-
-
-def plot_simulation(t, result, path) -> None:
-    """Member speeds in rpm, one panel per planetary set (the paper's Figs. 11–12), shifts
-    marked; bodies outside the sets in a last panel."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-    import numpy as np
-
-    panels = [(f"set {ps.id}", [b for b in ps.members.values()] + [ps.carrier]) for ps in
-              t.planetary_sets]  # fmt: skip
-    placed = {b for _, bodies in panels for b in bodies}
-    rest = [b for b in result.bodies if b not in placed]
-    if rest:
-        panels.append(("other bodies", rest))
-    fig, axes = plt.subplots(len(panels), 1, figsize=(9, 2.6 * len(panels)), sharex=True,
-                             squeeze=False)  # fmt: skip
-    shifts = sorted({ev[0] for ev in result.events if ev[1] in ("engage", "release")})
-    rpm = 30.0 / np.pi
-    for ax, (title, bodies) in zip(axes[:, 0], panels):
-        for b in dict.fromkeys(bodies):
-            if b in result.bodies:
-                ax.plot(result.t, result.speed(b) * rpm, lw=0.9, label=b)
-        for ts in shifts:
-            ax.axvline(ts, color="0.5", ls=":", lw=0.8)
-        ax.set_ylabel("speed [rpm]")
-        ax.set_title(title, fontsize=9)
-        ax.legend(fontsize=7, loc="upper right", ncol=4)
-        ax.grid(alpha=0.3)
-    axes[-1, 0].set_xlabel("time [s]")
-    fig.suptitle(t.title, fontsize=10)
-    fig.tight_layout()
-    fig.savefig(path)
-    plt.close(fig)

@@ -1,12 +1,64 @@
-"""Results as text tables, JSON-ready dicts and CSV. No analysis happens here."""
+"""Results as text, JSON-ready dicts and CSV: the gear table, clutch states, presets and
+validation. No analysis happens here: every function formats what it is given."""
 
 from __future__ import annotations
 
 import csv
+import json
+from collections import Counter
+from collections.abc import Sequence
 from fractions import Fraction
 from pathlib import Path
+from typing import TYPE_CHECKING, Any, Protocol
 
 from ..analysis.kinematics import Gear, GearTable, StateResult
+
+if TYPE_CHECKING:
+    from ..drivetrain import Drivetrain
+    from ..errors import Issue
+    from ..scenario import Scenario
+
+
+class _Warned(Protocol):
+    @property
+    def warnings(self) -> Sequence[Issue]: ...
+
+
+def json_text(obj: object) -> str:
+    """The one JSON style of every ``--json``: indented, and no NaN (null is written instead
+    by the callers, NaN is not JSON)."""
+    return json.dumps(obj, indent=2, allow_nan=False) + "\n"
+
+
+def warning_lines(*sources: _Warned) -> list[str]:
+    """The warnings of validated inputs, one block each, in the order given."""
+    return ["warning: " + w.format() for source in sources for w in source.warnings]
+
+
+def preset_line(name: str, title: str) -> str:
+    """A shipped transmission: its preset name and title."""
+    return f"{name:<16} {title}"
+
+
+def validated_text(dt: Drivetrain) -> str:
+    """What ``validate`` says of a valid transmission: its size."""
+    t = dt.transmission
+    return (
+        f"ok: {t.source}: '{t.title}': {len(t.bodies)} bodies, {len(t.planetary_sets)} "
+        f"planetary sets, {len(t.gear_pairs)} gear pairs, {len(t.shafts)} shafts, "
+        f"{len(t.clutches)} clutches, {len(t.brakes)} brakes; input {t.input}, output {t.output}"
+    )
+
+
+def validated_scenario_text(file: str, sc: Scenario) -> str:
+    """What ``validate`` says of a valid scenario: what it runs, on what, how long."""
+    return (
+        f"ok: {file}: scenario '{sc.title}' on '{sc.drivetrain.title}', {sc.duration:g} s, "
+        f"{len(sc.data.schedule)} scheduled events"
+    )
+
+
+# ------------------------------------------------------------------------------ gears
 
 
 def _frac(x: Fraction | None) -> str | None:
@@ -17,9 +69,9 @@ def _elements(state: tuple[str, ...]) -> str:
     return " ".join(state) or "-"
 
 
-def state_dict(r: StateResult, mesh_counts: dict[str, int]) -> dict:
+def state_dict(r: StateResult, mesh_counts: dict[str, int]) -> dict[str, Any]:
     """One clutch state for ``--json``."""
-    out: dict = {
+    out: dict[str, Any] = {
         "engaged": list(r.engaged),
         "kind": r.kind,
         "dof": r.dof,
@@ -50,7 +102,7 @@ def state_dict(r: StateResult, mesh_counts: dict[str, int]) -> dict:
     return out
 
 
-def gear_dict(gear: Gear) -> dict:
+def gear_dict(gear: Gear) -> dict[str, Any]:
     return {
         "gear": gear.name,
         "ratio": gear.ratio,
@@ -60,7 +112,7 @@ def gear_dict(gear: Gear) -> dict:
     }
 
 
-def table_dict(gt: GearTable) -> dict:
+def table_dict(gt: GearTable) -> dict[str, Any]:
     return {
         "forward": [gear_dict(g) for g in gt.forward],
         "reverse": [gear_dict(g) for g in gt.reverse],
@@ -79,6 +131,44 @@ def table_dict(gt: GearTable) -> dict:
     }
 
 
+def gears_dict(dt: Drivetrain, shown: Sequence[StateResult], table: GearTable) -> dict[str, Any]:
+    """``gears --json``: the transmission's ends and elements, the states shown, the table."""
+    counts = {m.id: m.count for m in dt.meshes}
+    return {
+        "source": dt.source,
+        "input": dt.input,
+        "output": dt.output,
+        "elements": list(dt.elements),
+        "states": [state_dict(r, counts) for r in shown],
+        "gears": table_dict(table),
+    }
+
+
+def gears_text(
+    dt: Drivetrain,
+    results: Sequence[StateResult],
+    table: GearTable,
+    listing: bool,
+    csv_path: str | None = None,
+) -> str:
+    """``gears`` as text: a summary of the states analysed, then the gear table, or with
+    ``listing`` every state analysed; and where the CSV went."""
+    kinds = Counter(r.kind for r in results)
+    lines = [
+        dt.title,
+        f"input {dt.input}, output {dt.output}; elements: {' '.join(dt.elements)}",
+        f"{len(results)} states: " + ", ".join(f"{v} {k}" for k, v in sorted(kinds.items())),
+        "",
+    ]
+    if listing:
+        lines.append(states_text(results))
+    else:
+        lines.append(gear_table_text(table, {r.engaged: r.dof for r in results}))
+    if csv_path:
+        lines.append(f"gear table written to {csv_path}")
+    return "\n".join(lines)
+
+
 def _ratio_text(ratio: float, exact: Fraction | None) -> str:
     text = f"{ratio:8.4f}"
     if exact is not None:
@@ -87,6 +177,7 @@ def _ratio_text(ratio: float, exact: Fraction | None) -> str:
 
 
 def gear_table_text(gt: GearTable, dof: dict[tuple[str, ...], int]) -> str:
+    """The gear table: each gear's states, ratio, exact ratio and step; spread; shift map."""
     # exact ratios of long trains run to many digits: the column is as wide as its longest
     w = max([12] + [len(str(g.ratio_exact)) for g in (*gt.forward, *gt.reverse) if g.ratio_exact])
     lines = [f"{'gear':<5} {'engaged':<24} {'ratio':>9} {'exact':>{w}} {'step':>6}  dof"]
@@ -116,7 +207,8 @@ def gear_table_text(gt: GearTable, dof: dict[tuple[str, ...], int]) -> str:
     return "\n".join(lines)
 
 
-def states_text(results: list[StateResult]) -> str:
+def states_text(results: Sequence[StateResult]) -> str:
+    """Every state given: engaged elements, kind, dof, ratio, and what is odd about it."""
     lines = [f"{'engaged':<28} {'kind':<12} {'dof':>3}  ratio"]
     for r in results:
         ratio = "" if r.ratio is None else _ratio_text(r.ratio, r.ratio_exact).strip()
@@ -131,6 +223,7 @@ def states_text(results: list[StateResult]) -> str:
 
 
 def write_gear_csv(gt: GearTable, path: str | Path) -> None:
+    """The gear table as CSV: one row per state of each gear, ratios at full precision."""
     with open(path, "w", newline="", encoding="utf-8") as fh:
         w = csv.writer(fh)
         w.writerow(["gear", "engaged", "ratio", "ratio_exact", "step"])

@@ -1,0 +1,202 @@
+"""The ``plantrain`` command line's grammar: sub-commands, their options, argument types.
+
+Each sub-command stores its name in ``command``; :mod:`plantrain.output.cli` maps the name to
+the function that runs it.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+from collections.abc import Callable
+
+# picture formats matplotlib writes, by suffix
+IMAGE_SUFFIXES = (".png", ".svg", ".pdf", ".jpg", ".jpeg", ".eps", ".ps", ".tif", ".tiff", ".webp")
+
+
+class UsageError(Exception):
+    """A bad command-line argument found after parsing (argparse's own errors exit 2 as
+    well); its text carries the hint like every input error."""
+
+    def __init__(self, message: str, hint: str | None = None):
+        super().__init__(message + (f"\n    hint: {hint}" if hint else ""))
+
+
+# ------------------------------------------------------------------------------ types
+
+
+def image_path(text: str) -> str:
+    """An output picture path whose suffix matplotlib can write."""
+    if not text.lower().endswith(IMAGE_SUFFIXES):
+        raise argparse.ArgumentTypeError(
+            f"'{text}': give a picture file ending in {', '.join(IMAGE_SUFFIXES)}"
+        )
+    return text
+
+
+def positive(kind: Callable[[str], float], name: str) -> Callable[[str], float]:
+    """An argparse type: a number of ``kind`` greater than zero."""
+
+    def parse(text: str) -> float:
+        try:
+            value = kind(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"'{text[:40]}' is not {name}") from None
+        if not math.isfinite(value):
+            raise argparse.ArgumentTypeError(f"'{text}' is not a finite number")
+        if not value > 0:
+            raise argparse.ArgumentTypeError(f"'{text}' must be > 0")
+        return value
+
+    return parse
+
+
+def state_ids(text: str) -> list[str]:
+    """The element ids of one ``--state``, separated by commas or spaces."""
+    return [part for part in text.replace(",", " ").split() if part]
+
+
+def speed_range(text: str) -> tuple[float, float]:
+    """``--speed LOW:HIGH[rpm]``; checked after the source is read, so a bad source is named
+    first."""
+    raw = text.strip().lower().removesuffix("rpm")
+    try:
+        lo, hi = (float(x) for x in raw.split(":"))
+    except ValueError:
+        raise UsageError(f"--speed '{text}': write LOW:HIGH in rpm, e.g. 0:6000rpm") from None
+    if not (math.isfinite(lo) and math.isfinite(hi)):
+        raise UsageError(f"--speed '{text}': give finite speeds in rpm, e.g. 0:6000rpm")
+    if not 0 <= lo < hi:
+        raise UsageError(f"--speed '{text}': need 0 <= LOW < HIGH")
+    return lo, hi
+
+
+# ------------------------------------------------------------------------------ options
+
+
+def _source_arg(p: argparse.ArgumentParser) -> None:
+    p.add_argument("source", help="a transmission YAML file or a preset name (see `presets`)")
+
+
+def _engage_arg(p: argparse.ArgumentParser) -> None:
+    p.add_argument(
+        "--engage",
+        action="append",
+        default=[],
+        metavar="ID",
+        help="engage this clutch or brake (repeat for more)",
+    )
+
+
+def _planets_arg(p: argparse.ArgumentParser) -> None:
+    p.add_argument(
+        "--planets",
+        choices=["lumped", "individual"],
+        default="lumped",
+        help="one coordinate for all planets of a set (default) or one per planet",
+    )
+
+
+def _json_arg(p: argparse.ArgumentParser, help: str = "print JSON") -> None:
+    p.add_argument("--json", action="store_true", help=help)
+
+
+def _add_matrices(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser("matrices", help="reduced M, C, K of one clutch state")
+    _source_arg(p)
+    _engage_arg(p)
+    _json_arg(p, "print one JSON object")
+    _planets_arg(p)
+
+
+def _add_gears(sub: argparse._SubParsersAction, name: str, help: str) -> None:
+    p = sub.add_parser(name, help=help)
+    _source_arg(p)
+    p.add_argument("--all", action="store_true", help="list every clutch state, not just gears")
+    p.add_argument(
+        "--state",
+        action="append",
+        metavar="IDS",
+        help="analyse only this state (ids separated by commas; repeat for more)",
+    )
+    _json_arg(p, "print one JSON object")
+    p.add_argument("--csv", metavar="FILE", help="write the gear table as CSV")
+
+
+def _add_draw(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser("draw", help="draw the transmission graph of a clutch state")
+    _source_arg(p)
+    _engage_arg(p)
+    p.add_argument(
+        "-o", "--output", default="topology.svg", type=image_path, help="SVG, PNG or PDF file"
+    )
+    _planets_arg(p)
+
+
+def _add_simulate(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser(
+        "simulate", help="time simulation of a scenario (shifts, backlash, friction)"
+    )
+    p.add_argument("scenario", help="a scenario YAML file")
+    p.add_argument("-o", "--output", metavar="CSV", help="write t, theta_*, omega_*, engaged")
+    p.add_argument("--plot", metavar="FILE", type=image_path, help="member speeds in rpm")
+    _json_arg(p, "print the summary as JSON")
+    p.add_argument("--quiet", action="store_true", help="no progress bar")
+
+
+def _add_modal(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser("modal", help="natural frequencies and mode shapes of a clutch state")
+    _source_arg(p)
+    _engage_arg(p)
+    p.add_argument("--all-gears", action="store_true", help="every gear of the gear table")
+    _json_arg(p)
+    p.add_argument(
+        "--plot", metavar="FILE", type=image_path, help="draw the mode shapes (first state)"
+    )
+    _planets_arg(p)
+
+
+def _add_campbell(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser("campbell", help="mesh frequencies against natural frequencies")
+    _source_arg(p)
+    _engage_arg(p)
+    p.add_argument("--speed", default="0:6000rpm", help="input speed range LOW:HIGH rpm")
+    p.add_argument(
+        "--harmonics",
+        type=positive(int, "a whole number"),
+        default=3,
+        help="mesh harmonics to draw",
+    )
+    p.add_argument(
+        "--module",
+        type=positive(float, "a number"),
+        default=1.5e-3,
+        help="module [m] used to derive tooth counts where only radii are given (default 1.5e-3)",
+    )
+    p.add_argument(
+        "-o",
+        "--output",
+        metavar="FILE",
+        type=image_path,
+        help="PNG/SVG of the first gear's diagram",
+    )
+    _json_arg(p)
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """Every sub-command; ``modes`` is the former name of ``gears``, kept for now."""
+    parser = argparse.ArgumentParser(
+        prog="plantrain",
+        description="Gears, matrices, modes and shift transients of planetary transmissions.",
+    )
+    sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
+    sub.add_parser("presets", help="list the shipped transmissions")
+    _source_arg(sub.add_parser("validate", help="check a transmission file"))
+    _add_matrices(sub)
+    _add_gears(sub, "gears", "every clutch state classified; the gear table")
+    _add_draw(sub)
+    _add_simulate(sub)
+    _add_modal(sub)
+    _add_campbell(sub)
+    _add_gears(sub, "modes", "the former name of `gears`")
+    return parser

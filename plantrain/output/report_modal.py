@@ -1,0 +1,164 @@
+"""The matrices and the modes of clutch states as text and JSON-ready dicts."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+
+if TYPE_CHECKING:
+    from ..analysis.modal import Modes
+    from ..drivetrain import Drivetrain
+    from ..state import State
+
+
+def _matrix(a: np.ndarray) -> list[list[float]]:
+    return [[float(x) for x in row] for row in a]
+
+
+def _clean(a: Sequence[float] | np.ndarray) -> list[float | None]:
+    """Floats for JSON, null where a value could not be given (NaN, infinite)."""
+    return [None if not np.isfinite(x) else float(x) for x in a]
+
+
+# ------------------------------------------------------------------------------ matrices
+
+
+def matrices_dict(dt: Drivetrain, st: State) -> dict[str, Any]:
+    """``matrices --json``: coordinates, merged groups, held bodies and M, C, K."""
+    return {
+        "source": dt.source,
+        "engaged": list(st.engaged),
+        "coordinates": list(st.coordinates),
+        "groups": [list(grp) for grp in st.groups],
+        "held": list(st.topology.held),
+        "M": _matrix(st.M),
+        "C": _matrix(st.C),
+        "K": _matrix(st.K),
+    }
+
+
+def matrices_text(dt: Drivetrain, st: State) -> str:
+    """The coordinates with their inertias, the held bodies, and K and C as numpy prints."""
+    lines = [
+        dt.title,
+        f"engaged: {', '.join(st.engaged) or 'none'}",
+        f"{len(st.coordinates)} coordinates (absolute rotations, rad):",
+    ]
+    M = st.M
+    for k, grp in enumerate(st.groups):
+        lines.append(f"  {k:>3}  {' + '.join(grp):<24} I = {M[k, k]:.6g} kg·m²")
+    if st.topology.held:
+        lines.append(f"held to ground: {', '.join(st.topology.held)}")
+    with np.printoptions(precision=3, linewidth=200, suppress=False):
+        lines += ["K [N·m/rad]:", str(st.K), "C [N·m·s/rad]:", str(st.C)]
+    return "\n".join(lines)
+
+
+# ------------------------------------------------------------------------------ modes
+
+
+def not_a_gear_warning(st: State, source: str) -> str:
+    """Why the modes of a state that is no gear include rigid-body motions, and what to ask."""
+    dof = st.dof
+    return (
+        f"warning: {', '.join(st.engaged) or 'no element engaged'}: a {st.kind} state "
+        f"({dof} degrees of freedom), not a gear"
+        + (f"; its modes include {dof} rigid-body motion(s)" if dof else "")
+        + f"\n    hint: `plantrain gears {source}` lists the gears; `--all-gears` analyses each"
+    )
+
+
+def modes_warnings(gear: str | None, m: Modes) -> list[str]:
+    """The modes' own warnings (the modes are still given), named by gear when there is one."""
+    return [f"warning: {f'gear {gear}: ' if gear is not None else ''}{w}" for w in m.warnings]
+
+
+def modes_dict(m: Modes) -> dict[str, Any]:
+    """One state's modes for ``--json``: frequencies, damping, shapes and energy shares."""
+    return {
+        "engaged": list(m.engaged),
+        "coordinates": list(m.coordinates),
+        "rigid_body_modes": m.rigid_body_modes,
+        "frequencies_hz": _clean(m.frequencies_hz),
+        "frequencies_rad_s": _clean(m.omega),
+        "damped_frequencies_hz": _clean(m.damped_omega / (2 * np.pi)),
+        "damping_ratios": _clean(m.damping_ratios),
+        "shapes": [_clean(m.shapes[:, k]) for k in range(m.shapes.shape[1])],
+        "body_shapes": {
+            "bodies": list(m.bodies),
+            "modes": [_clean(m.body_shapes[:, k]) for k in range(m.body_shapes.shape[1])],
+        },
+        "strain_energy_shares": {k: _clean(v) for k, v in m.strain_shares.items()},
+        "kinetic_energy_shares": {k: _clean(v) for k, v in m.kinetic_shares.items()},
+        "warnings": list(m.warnings),
+    }
+
+
+def _cell(x: float, width: int, digits: int) -> str:
+    # fixed point while it fits the column, else 4 significant digits (extreme inertias)
+    fixed = f"{x:{width}.{digits}f}"
+    return fixed if len(fixed) <= width else f"{x:{width}.4g}"
+
+
+def modes_text(m: Modes, top: int = 3) -> str:
+    """One state's modes: frequency, ω, ζ and where the strain and kinetic energy sit."""
+    lines = [
+        f"engaged: {', '.join(m.engaged) or 'none'}; {len(m.coordinates)} coordinates, "
+        f"{m.rigid_body_modes} rigid-body mode(s)",
+        f"{'mode':>4} {'f [Hz]':>11} {'ω [rad/s]':>12} {'ζ':>8}  strain energy mostly in ; "
+        "kinetic energy mostly in",
+    ]
+    for k in range(len(m.omega)):
+        se = sorted(m.strain_shares.items(), key=lambda kv: -kv[1][k])[:top]
+        ke = sorted(m.kinetic_shares.items(), key=lambda kv: -kv[1][k])[:top]
+        se_t = " ".join(f"{n} {100 * v[k]:.0f}%" for n, v in se if v[k] >= 0.05)
+        ke_t = " ".join(f"{n} {100 * v[k]:.0f}%" for n, v in ke if v[k] >= 0.05)
+        zeta = m.damping_ratios[k]
+        zeta_t = _cell(zeta, 8, 4) if np.isfinite(zeta) else f"{'-':>8}"  # not given: warnings
+        lines.append(
+            f"{k + 1:>4} {_cell(m.frequencies_hz[k], 11, 2)} {_cell(m.omega[k], 12, 1)} "
+            f"{zeta_t}  {se_t} ; {ke_t}"
+        )
+    return "\n".join(lines)
+
+
+def modal_dict(
+    results: Sequence[tuple[str | None, Modes]],
+    macs: Sequence[np.ndarray | None],
+    all_gears: bool,
+) -> dict[str, Any]:
+    """``modal --json``: one state's modes, or with ``all_gears`` every gear's, each with its
+    MAC against the previous one (``macs[k]``, None for the first)."""
+    out = []
+    for (name, m), mac in zip(results, macs):
+        d = modes_dict(m)
+        if name is not None:
+            d["gear"] = name
+        if mac is not None:
+            d["mac_with_previous"] = [[float(x) for x in row] for row in mac]
+        out.append(d)
+    return {"gears": out} if all_gears else out[0]
+
+
+def modal_text(
+    title: str,
+    results: Sequence[tuple[str | None, Modes]],
+    macs: Sequence[np.ndarray | None],
+    plot_path: str | None = None,
+) -> str:
+    """``modal`` as text: each state's modes, for gears the best MAC against the previous."""
+    lines = [title]
+    for (name, m), mac in zip(results, macs):
+        if name is not None:
+            lines.append(f"\ngear {name}")
+        lines.append(modes_text(m))
+        if mac is not None:
+            best = mac.max(axis=0)
+            lines.append(
+                "MAC with the previous gear's closest mode: " + " ".join(f"{x:.2f}" for x in best)
+            )
+    if plot_path:
+        lines.append(f"mode shapes drawn to {plot_path}")
+    return "\n".join(lines)
