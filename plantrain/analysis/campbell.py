@@ -5,13 +5,12 @@ Hz), the same for every mesh of the set; a fixed-axis pair's is Z_a·|ω_a|. In 
 every speed is a fixed multiple of the input speed (the rigid view), so each mesh order is a
 straight line through the origin against input speed and crosses each natural frequency at
 one speed per harmonic. Everything here is data (:func:`campbell`); drawing it is the output
-layer's job (``plot_campbell`` below is on its way there).
+layer's job (:func:`plantrain.output.plot_modal.plot_campbell`).
 """
 
 from __future__ import annotations
 
 import math
-import os
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
@@ -147,59 +146,6 @@ def campbell(
     return Campbell(lo_hi, harmonics, tuple(out))
 
 
-def plot_campbell(
-    orders: list[MeshOrder],
-    frequencies_hz: list[float],
-    found: list[Crossing],
-    speed_range_rpm: tuple[float, float],
-    harmonics: int,
-    title: str,
-    path: str | os.PathLike[str],
-) -> None:
-    """The diagram of one gear as a picture file (to move to the output layer)."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    lo, hi = speed_range_rpm
-    fig, ax = plt.subplots(figsize=(8, 5.5))
-    fmax = 0.0
-    for o in orders:
-        for h in range(1, harmonics + 1):
-            f_hi = h * o.order * hi / 60.0
-            fmax = max(fmax, f_hi)
-            ax.plot(
-                [lo, hi],
-                [h * o.order * lo / 60.0, f_hi],
-                lw=1.2,
-                ls="-" if h == 1 else "--",
-                label=f"{o.owner} ×{h} (Z={o.teeth}{'*' if o.derived_teeth else ''})",
-            )
-    top = fmax * 1.05 if fmax > 0 else max(frequencies_hz, default=1.0)
-    for k, f in enumerate(frequencies_hz):
-        if f <= top:
-            ax.axhline(f, color="0.6", lw=0.8)
-            ax.annotate(f"mode {k + 1}: {f:.0f} Hz", (hi, f), fontsize=7, ha="right", va="bottom")
-    ax.scatter(
-        [c.speed_rpm for c in found],
-        [c.frequency_hz for c in found],
-        color="#d62728",
-        zorder=3,
-        s=18,
-        label="crossings",
-    )
-    ax.set_xlim(lo, hi)
-    ax.set_ylim(0, top)
-    ax.set_xlabel("input speed [rpm]")
-    ax.set_ylabel("frequency [Hz]")
-    ax.set_title(title, fontsize=10)
-    ax.legend(fontsize=7, loc="upper left")
-    fig.tight_layout()
-    fig.savefig(path)
-    plt.close(fig)
-
-
 __all__ = [
     "Campbell",
     "CampbellGear",
@@ -208,6 +154,5 @@ __all__ = [
     "campbell",
     "crossings",
     "mesh_orders",
-    "plot_campbell",
     "teeth_from_radius",
 ]
