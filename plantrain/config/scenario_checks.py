@@ -131,7 +131,7 @@ def state_warnings(sc: Scenario, t: Transmission) -> list[Issue]:
             Issue(
                 f"the run {when} with {names} engaged: a {r.kind} state, not a gear",
                 path,
-                hint="check the schedule; `plantrain modes FILE --all` lists every state and "
+                hint="check the schedule; `plantrain gears FILE --all` lists every state and "
                 "its kind"
                 if r.kind == "neutral"
                 else "a locked state holds input and output still; the run will stall",
