@@ -9,15 +9,14 @@ from .arrays import E_CLUTCH, E_DAMPING, E_DRAG, E_FRICTION, E_SOURCE
 
 
 @njit(cache=True, fastmath={"reassoc", "contract"})
-def book(x, xn, u0, u1, n, forms, s, lev, kc, minv, us0, us1, sc0, sc1, slips, drag_idx, dv,
-         wk, acc):  # fmt: skip
+def book(x, xn, u0, u1, n, forms, s, lev, kc, minv, us0, us1, sc0, sc1, sr, ssign, smask,
+         drag_idx, dv, wk, acc):  # fmt: skip
     """The energy terms of a step x → xn of the linear system (forcing u0 → u1, drag held),
     exact for it: the damping ∫q̇ᵀCq̇ dt as a quadratic form, and the mean of q − q(start)
     over the step (which the work of forcing linear in time needs), as rows, both in
     w = (q̇, q̈, u1 − u0) at the step's start (``levels``). The form is symmetric, and
     most of Δu is zero (forcing that does not change over the step): its rows and columns
     are summed only where it is not."""
-    sr, ssign, smask = slips.rows, slips.sign, slips.clutch
     for i in range(n):
         wk[i] = x[n + i]
         f = u0[i]
@@ -78,11 +77,10 @@ def _mean_angle(forms, s, lev, n, i, wk):
 
 
 @njit(cache=True, fastmath={"reassoc", "contract"})
-def work(x, xn, dq, n, us0, us1, sc0, sc1, slips, drag_idx, dv, acc):
+def work(x, xn, dq, n, us0, us1, sc0, sc1, sr, ssign, smask, drag_idx, dv, acc):
     """Source work, slip losses and drag loss of a step x → xn: for a torque f linear over
     the step, ∫f·q̇ dt = f1·Δq − (f1 − f0)·mean(q − q0) (by parts; ``dq`` holds the mean
     where f changes); the drag torques are held over the step."""
-    sr, ssign, smask = slips.rows, slips.sign, slips.clutch
     src = 0.0
     for i in range(n):
         src += us1[i] * (xn[i] - x[i]) - (us1[i] - us0[i]) * dq[i]

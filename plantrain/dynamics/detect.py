@@ -25,44 +25,44 @@ def region(delta: np.ndarray, band: np.ndarray, out: np.ndarray) -> None:
 
 
 @njit(cache=True)
-def _row_dot(rb, j, x, at, base):
-    """base + Σ_i rb[j, i]·x[at + i], summed in the order of i."""
-    s = base
+def deflection(rb, rb0, j, x):
+    """The deflection δ = rb·q + rb0 of backlash mesh j at a state x whose first entries
+    are q (what the contact pattern needs)."""
+    s = rb0[j]
     for i in range(rb.shape[1]):
-        s += rb[j, i] * x[at + i]
+        s += rb[j, i] * x[i]
     return s
 
 
 @njit(cache=True)
-def deflection(meshes, j, x):
-    """The deflection δ of backlash mesh j at a state x whose first entries are q."""
-    return _row_dot(meshes.rb, j, x, 0, meshes.rb0[j])
+def mesh_motion(rb, rb0, j, x, n):
+    """The deflection δ = rb·q + rb0 of backlash mesh j and its rate δ̇ = rb·q̇ at a state
+    x = (q, q̇, …) of n coordinates, in one pass (each sum in the order of the coordinates,
+    as ``deflection``'s)."""
+    d = rb0[j]
+    v = 0.0
+    for i in range(n):
+        d += rb[j, i] * x[i]
+        v += rb[j, i] * x[n + i]
+    return d, v
 
 
 @njit(cache=True)
-def deflection_rate(meshes, j, x, n):
-    """The deflection rate δ̇ of backlash mesh j at a state x = (q, q̇, …) of n coordinates."""
-    return _row_dot(meshes.rb, j, x, n, 0.0)
-
-
-@njit(cache=True)
-def event(xn, n, meshes, pattern, slips, lm, lu1, lcap1, drags, dv, now, delta):
+def event(xn, n, rb, rb0, band, pattern, sr, ssign, lm, lu1, lcap1, l_drag, dv, now, delta):
     """True when state xn is past an event of the stretch that started in ``pattern``."""
-    nb = meshes.rb.shape[0]
+    nb = rb.shape[0]
     for j in range(nb):
-        delta[j] = deflection(meshes, j, xn)
-    region(delta, meshes.band, now)
+        delta[j] = deflection(rb, rb0, j, xn)
+    region(delta, band, now)
     for j in range(nb):
         if now[j] != pattern[j]:
             return True
-    sr = slips.rows
     for j in range(sr.shape[0]):
         rel = 0.0
         for i in range(n):
             rel += sr[j, i] * xn[n + i]
-        if slips.sign[j] * rel < 0.0:
+        if ssign[j] * rel < 0.0:
             return True
-    l_drag = drags.locks
     for j in range(lm.shape[0]):
         lam = lu1[j]
         for k in range(dv.size):
@@ -104,17 +104,16 @@ def _turning_points(da, ma, db, mb):
 
 
 @njit(cache=True)
-def brief_contact(x, xn, n, meshes, pattern, tau):
+def brief_contact(x, xn, n, rb, rb0, band, pattern, tau):
     """A free mesh (pattern 0 at both ends) that touched within the step: the cubic through
     δ and δ' at the step's ends leaves the dead band between them."""
-    band = meshes.band
-    for j in range(meshes.rb.shape[0]):
+    for j in range(rb.shape[0]):
         if pattern[j] != 0:
             continue
-        da, db = deflection(meshes, j, x), deflection(meshes, j, xn)
+        da, va = mesh_motion(rb, rb0, j, x, n)
+        db, vb = mesh_motion(rb, rb0, j, xn, n)
         # Hermite cubic δ(s), s in [0, 1]: δ' = a s² + b s + c (per unit s)
-        ma = deflection_rate(meshes, j, x, n) * tau
-        mb = deflection_rate(meshes, j, xn, n) * tau
+        ma, mb = va * tau, vb * tau
         if max(abs(da), abs(db)) + (4.0 / 27.0) * (abs(ma) + abs(mb)) <= band[j]:
             continue  # |h00|, |h01| ≤ 1 summing to 1 and |h10|, |h11| ≤ 4/27: it cannot leave
         r0, r1 = _turning_points(da, ma, db, mb)
@@ -125,14 +124,12 @@ def brief_contact(x, xn, n, meshes, pattern, tau):
 
 
 @njit(cache=True)
-def separation_level(x, n, meshes, pattern, ddot, h, lev, top):
+def separation_level(x, n, rb, rb0, band, pattern, ddot, h, lev, top):
     """The first level from ``lev`` (at most ``top``) whose step cannot take a mesh to the
     edge of its backlash band, out of contact or into it: its margin to the edge exceeds
     what its speed and (last step's) acceleration cover in the step, |v|·τ + |a|·τ²/2."""
-    band = meshes.band
-    for j in range(meshes.rb.shape[0]):
-        d = deflection(meshes, j, x)
-        v = deflection_rate(meshes, j, x, n)
+    for j in range(rb.shape[0]):
+        d, v = mesh_motion(rb, rb0, j, x, n)
         margin = pattern[j] * d - band[j] if pattern[j] != 0 else band[j] - abs(d)
         while lev < top:
             tau = h / (1 << lev)
@@ -162,16 +159,15 @@ def slip_rates(x, u, n, sr, kc, minv, qdd, out_v, out_a):
 
 
 @njit(cache=True)
-def slip_level(x, n, slips, kc, minv, qdd, sv, sa, h, lev, top):
+def slip_level(x, n, sr, ssign, kc, minv, qdd, sv, sa, h, lev, top):
     """The first level from ``lev`` (at most ``top``) whose step cannot take a slipping
     element's slip speed to zero: its margin exceeds what its slip acceleration and jerk
     (q⃛ = −M⁻¹[K C]·(q̇, q̈), the forcing's rate left out) cover in the step,
     |a|·τ + |j|·τ²/2. For one vibration mode of rate ω plus a mean, at ω·τ ≥ 2 this is at
     least twice the oscillation's amplitude, so a step it lets through does not reverse the
     slip."""
-    sr = slips.rows
     for j in range(sr.shape[0]):
-        margin = slips.sign[j] * sv[j]
+        margin = ssign[j] * sv[j]
         jerk = 0.0
         for i in range(n):
             if sr[j, i] == 0.0:
@@ -207,21 +203,21 @@ def slip_reverses(sv0, sa0, sv1, sa1, ssign, tau):
 
 
 @njit(cache=True)
-def crossings(x, xn, n, meshes, old, new, tau, r):
+def crossings(x, xn, n, rb, rb0, band, old, new, tau, r):
     """For each mesh that changed region over the step, the fraction of the step where it
     meets its band edge, from the Hermite cubic through δ and δ' at the step's ends (Newton
     from the linear guess); 2 for the others. Returns how many changed (0: a slip or lock
     event)."""
     count = 0
-    for j in range(meshes.rb.shape[0]):
+    for j in range(rb.shape[0]):
         r[j] = 2.0
         if new[j] == old[j]:
             continue
         count += 1
-        edge = (new[j] if old[j] == 0 else old[j]) * meshes.band[j]
-        da, db = deflection(meshes, j, x), deflection(meshes, j, xn)
-        ma = deflection_rate(meshes, j, x, n) * tau
-        mb = deflection_rate(meshes, j, xn, n) * tau
+        edge = (new[j] if old[j] == 0 else old[j]) * band[j]
+        da, va = mesh_motion(rb, rb0, j, x, n)
+        db, vb = mesh_motion(rb, rb0, j, xn, n)
+        ma, mb = va * tau, vb * tau
         s = (edge - da) / (db - da) if db != da else 0.5
         s = min(max(s, 0.0), 1.0)
         for _ in range(4):

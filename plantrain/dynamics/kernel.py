@@ -36,8 +36,8 @@ from .booking import book, work
 from .detect import (
     brief_contact,
     crossings,
-    deflection_rate,
     event,
+    mesh_motion,
     separation_level,
     slip_level,
     slip_rates,
@@ -76,12 +76,12 @@ def _nonfinite(x):
 
 
 @njit(cache=True)
-def _drags(x, n, drags, dv):
+def _drags(x, n, drag_idx, drag_cc, dv):
     """The aerodynamic drag torques −c·ω·|ω| on the coordinates that have drag, at state x
     (held over the step that starts there)."""
-    for k in range(drags.idx.size):
-        w = x[n + drags.idx[k]]
-        dv[k] = -drags.cc[k] * w * abs(w)
+    for k in range(drag_idx.size):
+        w = x[n + drag_idx[k]]
+        dv[k] = -drag_cc[k] * w * abs(w)
 
 
 @njit(cache=True)
@@ -164,12 +164,16 @@ def run(x, P, P_end, s, pattern, check_start, bank, forcing, meshes, slips, drag
     torques are held over each step.
     """
     n = x.size // 2
+    # the arrays by name, once (helpers take arrays: no reference counting per call)
     codes, steps, uconst, lms, lconst, forms, kcs = bank
     U, lu, lcap, usrc, scap = forcing
+    rb, rb0, band, kb, cb = meshes
+    sr, ssign, smask = slips
+    drag_idx, drag_cc, l_drag = drags
+    kr, cr, c0, minv, rate = linear
     h, contact_levels, rec_every, rec_offset = settings
     rec_x, rec_p, acc, counts, ddot, fault = tally
-    minv = linear.minv
-    nb = meshes.rb.shape[0]
+    nb = rb.shape[0]
     nl = lconst.shape[1]
     levels = steps.shape[1] - 1
     z = np.empty(steps.shape[3])
@@ -187,10 +191,10 @@ def run(x, P, P_end, s, pattern, check_start, bank, forcing, meshes, slips, drag
     us1 = np.empty(nu)
     sc0 = np.empty(scap.shape[1])  # slip capacities at the two ends of a step
     sc1 = np.empty(scap.shape[1])
-    dv = np.empty(drags.idx.size)
+    dv = np.empty(drag_idx.size)
     wk = np.empty(3 * n)  # (q̇, q̈, Δu) at a step's start: its energy terms follow
     dq = np.empty(n)  # the mean over an event step of q − q(start)
-    nsr = slips.rows.shape[0]
+    nsr = sr.shape[0]
     qdd = np.empty(n)  # q̈ at the step's start and (qdd1) at its end
     qdd1 = np.empty(n)
     start_ok = False  # sv0, sa0, qdd hold the slip rates at x
@@ -203,9 +207,10 @@ def run(x, P, P_end, s, pattern, check_start, bank, forcing, meshes, slips, drag
     _interp(usrc, p, us0)
     _interp(scap, p, sc0)
     if check_start:
-        _drags(x, n, drags, dv)
+        _drags(x, n, drag_idx, drag_cc, dv)
         _locks(lu, lcap, lconst[s], p, l1, c1)
-        if event(x, n, meshes, pattern, slips, lms[s], l1, c1, drags, dv, now, delta):
+        if event(x, n, rb, rb0, band, pattern, sr, ssign, lms[s], l1, c1, l_drag, dv, now,
+                 delta):  # fmt: skip
             return STATUS_EVENT, P, s, 0
     uc, lm, lc, kc = uconst[s], lms[s], lconst[s], kcs[s]  # this pattern's rows, sliced once
     floor = 0
@@ -222,36 +227,38 @@ def run(x, P, P_end, s, pattern, check_start, bank, forcing, meshes, slips, drag
         while lev < levels and P + (1 << (levels - lev)) > target:
             lev += 1
         if lev < contact_levels:
-            lev = separation_level(x, n, meshes, pattern, ddot, h, lev, contact_levels)
+            lev = separation_level(x, n, rb, rb0, band, pattern, ddot, h, lev, contact_levels)
         p = P / unit
         counts[COUNT_TRIED] += 1
-        _drags(x, n, drags, dv)
+        _drags(x, n, drag_idx, drag_cc, dv)
         slips_near = nsr > 0 and lev < levels
         end_ok = False
         if slips_near:  # a slip that may reverse within the step: a shorter step
             if not start_ok:
                 _forcing(U, uc, p, 0.0, u0, u1)
-                _add_drags(drags.idx, dv, u0, u1)
-                slip_rates(x, u0, n, slips.rows, kc, minv, qdd, sv0, sa0)
+                _add_drags(drag_idx, dv, u0, u1)
+                slip_rates(x, u0, n, sr, kc, minv, qdd, sv0, sa0)
                 start_ok = True
             if lev < contact_levels:
-                lev = slip_level(x, n, slips, kc, minv, qdd, sv0, sa0, h, lev, contact_levels)
+                lev = slip_level(x, n, sr, ssign, kc, minv, qdd, sv0, sa0, h, lev,
+                                 contact_levels)  # fmt: skip
         span_units = 1 << (levels - lev)
         span = span_units / unit
         _forcing(U, uc, p, span, u0, u1)
-        _add_drags(drags.idx, dv, u0, u1)
+        _add_drags(drag_idx, dv, u0, u1)
         _step(x, steps, s, lev, u0, u1, z, xn)
         bad = _nonfinite(xn)
         if bad >= 0:
             fault[0] = bad
             return STATUS_NONFINITE, P + span_units, s, nrec
         _locks(lu, lcap, lc, p + span, l1, c1)
-        crossed = event(xn, n, meshes, pattern, slips, lm, l1, c1, drags, dv, now, delta)
+        crossed = event(xn, n, rb, rb0, band, pattern, sr, ssign, lm, l1, c1, l_drag, dv, now,
+                        delta)  # fmt: skip
         if not crossed and lev < levels:
-            crossed = brief_contact(x, xn, n, meshes, pattern, span * h)
+            crossed = brief_contact(x, xn, n, rb, rb0, band, pattern, span * h)
         if not crossed and slips_near:
-            slip_rates(xn, u1, n, slips.rows, kc, minv, qdd1, sv1, sa1)
-            crossed = slip_reverses(sv0, sa0, sv1, sa1, slips.sign, span * h)
+            slip_rates(xn, u1, n, sr, kc, minv, qdd1, sv1, sa1)
+            crossed = slip_reverses(sv0, sa0, sv1, sa1, ssign, span * h)
             end_ok = not crossed
         if crossed and lev < levels:
             floor = lev + 1  # retry from the same point with half the step
@@ -263,13 +270,14 @@ def run(x, P, P_end, s, pattern, check_start, bank, forcing, meshes, slips, drag
         # the finest step holds a contact change: redo it exactly, the old pattern up to
         # the crossing and the new one after it (several meshes in turn), so the event
         # time is not rounded to the step (the mesh damping force jumps there)
-        split = crossed and crossings(x, xn, n, meshes, pattern, now, span * h, cross) > 0
+        split = crossed and crossings(x, xn, n, rb, rb0, band, pattern, now, span * h, cross) > 0
         if split:
             counts[COUNT_CONTACT] += 1
             _interp(U, p, u0)
             _interp(U, p + span, u1)
-            _add_drags(drags.idx, dv, u0, u1)
-            split_step(x, y, u0, u1, span, h, n, linear, meshes, pattern, now, cross, cur, rk)
+            _add_drags(drag_idx, dv, u0, u1)
+            split_step(x, y, u0, u1, span, h, n, kr, cr, c0, minv, rate, rb, rb0, kb, cb, band,
+                       pattern, now, cross, cur, rk)  # fmt: skip
             for i in range(2 * n):
                 xn[i] = y[i]
             bad = _nonfinite(xn)
@@ -279,10 +287,10 @@ def run(x, P, P_end, s, pattern, check_start, bank, forcing, meshes, slips, drag
             for i in range(n):
                 dq[i] = y[2 * n + i] / (span * h)
             acc[E_DAMPING] += y[3 * n]
-            work(x, xn, dq, n, us0, us1, sc0, sc1, slips, drags.idx, dv, acc)
+            work(x, xn, dq, n, us0, us1, sc0, sc1, sr, ssign, smask, drag_idx, dv, acc)
         else:
-            book(x, xn, u0, u1, n, forms, s, lev, kc, minv, us0, us1, sc0, sc1, slips,
-                 drags.idx, dv, wk, acc)  # fmt: skip
+            book(x, xn, u0, u1, n, forms, s, lev, kc, minv, us0, us1, sc0, sc1, sr, ssign, smask,
+                 drag_idx, dv, wk, acc)  # fmt: skip
         total = acc[E_SOURCE] + acc[E_DAMPING] + acc[E_CLUTCH] + acc[E_DRAG] + acc[E_FRICTION]
         if not abs(total) <= _MAX:
             fault[0] = FAULT_ENERGY
@@ -294,15 +302,14 @@ def run(x, P, P_end, s, pattern, check_start, bank, forcing, meshes, slips, drag
         for i in range(sc0.size):
             sc0[i] = sc1[i]
         for j in range(nb):
-            ddot[j] = (deflection_rate(meshes, j, xn, n) - deflection_rate(meshes, j, x, n)) / (
-                span * h
-            )
+            va = mesh_motion(rb, rb0, j, x, n)[1]
+            ddot[j] = (mesh_motion(rb, rb0, j, xn, n)[1] - va) / (span * h)
         for i in range(2 * n):
             x[i] = xn[i]
         P += span_units
         # the end's slip rates are the next step's start's, unless drag (evaluated afresh
         # at each start) changes the forcing there
-        start_ok = end_ok and drags.idx.size == 0
+        start_ok = end_ok and drag_idx.size == 0
         if start_ok:
             for j in range(nsr):
                 sv0[j] = sv1[j]
@@ -337,7 +344,7 @@ def run(x, P, P_end, s, pattern, check_start, bank, forcing, meshes, slips, drag
         s = found
         uc, lm, lc, kc = uconst[s], lms[s], lconst[s], kcs[s]  # this pattern's rows, once
         _locks(lu, lcap, lc, P / unit, l1, c1)
-        _drags(x, n, drags, dv)
-        if event(x, n, meshes, pattern, slips, lm, l1, c1, drags, dv, now, delta):
+        _drags(x, n, drag_idx, drag_cc, dv)
+        if event(x, n, rb, rb0, band, pattern, sr, ssign, lm, l1, c1, l_drag, dv, now, delta):
             return STATUS_EVENT, P, s, nrec
     return STATUS_END, P, s, nrec

@@ -355,16 +355,18 @@ class Run:
         theta, omega, seg_of = resample(self.segments, t_out)
         assert self.stored_initial is not None  # set by the start's merge
         e1 = stored_energy(model, *self.expand(sys, x))
+        labels = [seg.label for seg in self.segments]
+        applied = [seg.applied for seg in self.segments]
         res = SimulationResult(
             t=t_out, bodies=tuple(model.names), theta=theta, omega=omega,
-            engaged=tuple(self.segments[i].label for i in seg_of), events=tuple(self.events),
+            engaged=tuple(map(labels.__getitem__, seg_of)), events=tuple(self.events),
             phases=(), energy=energy_account(self.acc, self.impact, self.stored_initial, e1),
             stats={"steps": self.steps_taken, "steps_tried": int(self.counts[COUNT_TRIED]),
                    "contact_changes": int(self.counts[COUNT_CONTACT]),
                    "systems": len(self.systems), "events": len(self.events),
                    "wall_s": _time.perf_counter() - self.t0_wall},
             input=model.transmission.input, output=model.transmission.output,
-            applied=tuple(self.segments[i].applied for i in seg_of),
+            applied=tuple(map(applied.__getitem__, seg_of)),
         )  # fmt: skip
         start: Mark = (self.span[0], np.zeros(N_ENERGY), 0.0)
         return finished(res, sc, [start, *self.marks], self.span)

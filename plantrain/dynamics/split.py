@@ -11,16 +11,15 @@ from __future__ import annotations
 import numpy as np
 
 from ._jit import njit
-from .detect import deflection, deflection_rate
+from .detect import mesh_motion
 
 
 @njit(cache=True)
-def _rhs(y, frac, u0, u1, n, linear, meshes, pattern, q0, out):
+def _rhs(y, frac, u0, u1, n, kr, cr, c0, minv, rb, rb0, kb, cb, band, pattern, q0, out):
     """ẏ of the reduced system in contact pattern ``pattern``, forcing at fraction ``frac``
     of the step (linear between u0 and u1, drag included and held): the same model the step
     matrices integrate, written out for the split of an event step. y = (q, q̇, ∫(q − q0)dt,
     ∫ damping power dt): the last n + 1 entries integrate the energy terms along."""
-    kr, cr, c0, minv = linear.kr, linear.cr, linear.c0, linear.minv
     power = 0.0
     for i in range(n):
         f = u0[i] + frac * (u1[i] - u0[i]) + c0[i]
@@ -32,12 +31,10 @@ def _rhs(y, frac, u0, u1, n, linear, meshes, pattern, q0, out):
         out[i] = y[n + i]
         out[2 * n + i] = y[i] - q0[i]
         power += d * y[n + i]
-    rb, kb, cb, band = meshes.rb, meshes.kb, meshes.cb, meshes.band
     for j in range(rb.shape[0]):
         if pattern[j] == 0:
             continue
-        dl = deflection(meshes, j, y)
-        vl = deflection_rate(meshes, j, y, n)
+        dl, vl = mesh_motion(rb, rb0, j, y, n)
         force = kb[j] * (dl - pattern[j] * band[j]) + cb[j] * vl
         power += cb[j] * vl * vl
         for i in range(n):
@@ -48,29 +45,31 @@ def _rhs(y, frac, u0, u1, n, linear, meshes, pattern, q0, out):
 
 
 @njit(cache=True)
-def _rk4(y, a, b, tau, u0, u1, n, linear, meshes, pattern, q0, work):
+def _rk4(y, a, b, tau, u0, u1, n, kr, cr, c0, minv, rb, rb0, kb, cb, band, pattern, q0,
+         work):  # fmt: skip
     """y advanced in place over fractions [a, b] of a step of length tau, by classical RK4:
     the event steps are so short (ω·τ ≲ 10⁻²) that one RK4 step is exact to rounding."""
     k1, k2, k3, k4, z = work[0], work[1], work[2], work[3], work[4]
     m = y.size
     dt = (b - a) * tau
-    _rhs(y, a, u0, u1, n, linear, meshes, pattern, q0, k1)
+    _rhs(y, a, u0, u1, n, kr, cr, c0, minv, rb, rb0, kb, cb, band, pattern, q0, k1)
     for i in range(m):
         z[i] = y[i] + 0.5 * dt * k1[i]
     c = 0.5 * (a + b)
-    _rhs(z, c, u0, u1, n, linear, meshes, pattern, q0, k2)
+    _rhs(z, c, u0, u1, n, kr, cr, c0, minv, rb, rb0, kb, cb, band, pattern, q0, k2)
     for i in range(m):
         z[i] = y[i] + 0.5 * dt * k2[i]
-    _rhs(z, c, u0, u1, n, linear, meshes, pattern, q0, k3)
+    _rhs(z, c, u0, u1, n, kr, cr, c0, minv, rb, rb0, kb, cb, band, pattern, q0, k3)
     for i in range(m):
         z[i] = y[i] + dt * k3[i]
-    _rhs(z, b, u0, u1, n, linear, meshes, pattern, q0, k4)
+    _rhs(z, b, u0, u1, n, kr, cr, c0, minv, rb, rb0, kb, cb, band, pattern, q0, k4)
     for i in range(m):
         y[i] += dt * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]) / 6.0
 
 
 @njit(cache=True)
-def split_step(x, y, u0, u1, span, h, n, linear, meshes, pattern, now, cross, cur, work):
+def split_step(x, y, u0, u1, span, h, n, kr, cr, c0, minv, rate, rb, rb0, kb, cb, band, pattern,
+               now, cross, cur, work):  # fmt: skip
     """The step of ``span`` (in units of h) from x, whose meshes change from ``pattern`` to
     ``now`` at the fractions ``cross`` of it (2: no change; overwritten), into y = (q, q̇,
     ∫(q − q0)dt, ∫ damping power dt) at its end. RK4 pieces with ω·τ ≤ 0.02 for the fastest
@@ -86,11 +85,12 @@ def split_step(x, y, u0, u1, span, h, n, linear, meshes, pattern, now, cross, cu
     while True:  # each changed mesh switches at its own crossing, in order
         j = np.argmin(cross)
         b = min(cross[j], 1.0)
-        pieces = max(1, int(np.ceil(linear.rate * (b - a) * span * h / 0.02)))
+        pieces = max(1, int(np.ceil(rate * (b - a) * span * h / 0.02)))
         for k in range(pieces):
             a_k = a + (b - a) * k / pieces
             b_k = a + (b - a) * (k + 1) / pieces
-            _rk4(y, a_k, b_k, span * h, u0, u1, n, linear, meshes, cur, x, work)
+            _rk4(y, a_k, b_k, span * h, u0, u1, n, kr, cr, c0, minv, rb, rb0, kb, cb, band, cur,
+                 x, work)  # fmt: skip
         if cross[j] > 1.0:
             break
         cur[j] = now[j]
