@@ -28,7 +28,9 @@ random simulations stay finite with an energy account that closes to 1e-6 of the
 moved, with no negative loss.
 
 ``PLANTRAIN_PROPERTY_SCALE`` multiplies every test's number of examples (default 1; e.g. 20
-for a long search); the examples are derandomized, so CI runs the same ones every time.
+for a long search); the examples are derandomized, so one tree and one selection of tests run
+the same ones every time (Hypothesis also draws constants from the modules loaded, so this
+file run alone sees other examples than the whole suite).
 ``PLANTRAIN_PROPERTY_SHRINK=1`` shrinks a failing simulation example (off by default: every
 try is a whole run, and Hypothesis may spend minutes on it).
 """
