@@ -201,8 +201,9 @@ class Drivetrain:
         return cache[key]
 
     def states(self) -> tuple[State, ...]:
-        """Every clutch state, in enumeration order (element k is bit k)."""
+        """Every clutch state: by number of engaged elements, then file order."""
         from .analysis.kinematics import MAX_ENUMERATED_ELEMENTS
+        from .structure.topology import states
 
         n = len(self.elements)
         if n > MAX_ENUMERATED_ELEMENTS:
@@ -211,10 +212,7 @@ class Drivetrain:
                 f"\n    hint: ask for single states with `state([...])` (at most "
                 f"{MAX_ENUMERATED_ELEMENTS} elements are enumerated)"
             )
-        ids = self.elements
-        return tuple(
-            self.state(tuple(e for k, e in enumerate(ids) if code >> k & 1)) for code in range(2**n)
-        )
+        return tuple(self.state(s) for s in states(self.graph("lumped")))
 
     def gears(self, rtol: float = 1e-9) -> GearTable:
         """The gear table: forward and reverse gears, steps, spread and single-swap shifts."""

@@ -59,7 +59,7 @@ def test_from_dict_gives_the_willis_ratio_exactly():
     assert dt.state(["C1"]).ratio_exact == 1  # locked solid
     assert dt.state([]).kind == "neutral"
     assert dt.state(["C1", "B1"]).kind == "tie-up"
-    assert [s.engaged for s in dt.states()] == [(), ("C1",), ("B1",), ("B1", "C1")]
+    assert [s.engaged for s in dt.states()] == [(), ("C1",), ("B1",), ("B1", "C1")]  # by size
 
 
 def test_from_dict_refuses_an_unknown_reference_by_its_field_path():

@@ -111,12 +111,6 @@ def cmd_matrices(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
-def _listing_order(dt: Drivetrain, states: Sequence[State]) -> list[State]:
-    """By number of engaged elements, then file order (docs/kinematics.md)."""
-    index = {e: k for k, e in enumerate(dt.elements)}
-    return sorted(states, key=lambda st: (len(st.engaged), sorted(index[e] for e in st.engaged)))
-
-
 def cmd_gears(args: argparse.Namespace) -> int:
     from ..analysis.kinematics import MAX_ENUMERATED_ELEMENTS, gear_table
 
@@ -131,7 +125,7 @@ def cmd_gears(args: argparse.Namespace) -> int:
             f"analyse the states you mean with --state, e.g. --state {','.join(dt.elements[:2])}",
         )
     if only is None:
-        results = [st.analysis for st in _listing_order(dt, dt.states())]
+        results = [st.analysis for st in dt.states()]
         table = dt.gears()
     else:
         results = [dt.state(s).analysis for s in only]
