@@ -20,7 +20,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from .drivetrain import Drivetrain
+from .drivetrain import Drivetrain, PlanetModel
 from .errors import ConfigError, ModelError, OutputError, PlantrainError, SolverError, TopologyError
 from .scenario import Scenario, load_scenario, simulate
 from .state import State
@@ -28,18 +28,19 @@ from .state import State
 __version__ = "0.1.0"
 
 
-def load(source: str | Path) -> Drivetrain:
-    """A validated drivetrain from a YAML path or a preset name."""
+def load(source: str | Path, planets: PlanetModel = "lumped") -> Drivetrain:
+    """A validated drivetrain from a YAML path or a preset name; ``planets="individual"``
+    gives every planet its own coordinate (the paper lumps them)."""
     from .config.loading import load as read
 
-    return Drivetrain(read(source))
+    return Drivetrain(read(source), planets)
 
 
-def loads(text: str, name: str = "<string>") -> Drivetrain:
+def loads(text: str, name: str = "<string>", planets: PlanetModel = "lumped") -> Drivetrain:
     """A validated drivetrain from YAML text."""
     from .config.loading import loads as read
 
-    return Drivetrain(read(text, name))
+    return Drivetrain(read(text, name), planets)
 
 
 __all__ = [
