@@ -46,8 +46,10 @@ def test_ci_runs_the_readme_commands():
         for line in (ROOT / ".ci" / "run").read_text().splitlines()
         if line and not line.startswith(("#", "set ", "cd "))
     ]
-    assert readme == ci
-    assert any("pytest" in line for line in readme)
+    assert len(readme) == 2, "the README opens with two commands: set up, then test"
+    assert ci[:2] == readme  # verbatim, first; the gates follow
+    assert "pytest" in readme[1]
+    assert ci[2:] == ["ruff check .", "ruff format --check $(git ls-files '*.py')", "mypy plantrain"]
 
 
 def _commands() -> list[list[str]]:
