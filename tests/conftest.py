@@ -6,22 +6,25 @@ The kernel warm-up. numba compiles the simulation kernel on its first use, once 
 (~40 s of CPU), then loads it from its cache. A session whose selection holds both tests that
 simulate and tests that do not starts that compilation in a separate process at once, runs
 the tests that do not simulate first (on the other core, meanwhile) and the others after the
-process has written the cache. A test module "simulates" when it carries the ``kernel``
-marker or holds a name from :mod:`plantrain.dynamics`; modules keep their own order inside
-each group. ``PLANTRAIN_TEST_WARMUP=0`` turns the warm-up (not the order) off.
+process has written the cache. A test "simulates" when it carries the ``kernel`` marker, or
+its function, one of its fixtures, or a function of their module that they call names a value
+of :mod:`plantrain.dynamics` or the word ``simulate``; tests keep their order inside each
+group. ``PLANTRAIN_TEST_WARMUP=0`` turns the warm-up (not the order) off; with
+pytest-xdist's workers it is off too (they are the parallel processes).
 """
 
 from __future__ import annotations
 
+import inspect
 import json
 import os
 import shutil
 import subprocess
 import sys
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
 from dataclasses import dataclass
 from pathlib import Path
-from types import ModuleType
+from types import CodeType, ModuleType
 from typing import Any
 
 import pytest
@@ -226,7 +229,7 @@ def copy_data(tmp_path: Path) -> Callable[..., Path]:
 # --------------------------------------------------------------------------- kernel warm-up
 
 _WARMUP_SCENARIO = DATA / "good" / "scenario.yaml"
-_KERNEL_MODULES = pytest.StashKey[frozenset[str]]()
+_LATE = pytest.StashKey[frozenset[str]]()
 _warmup: subprocess.Popen[bytes] | None = None
 
 
@@ -238,36 +241,67 @@ def _from_dynamics(value: object) -> bool:
     return isinstance(name, str) and name.startswith("plantrain.dynamics")
 
 
-def _simulates(item: pytest.Item) -> bool:
-    module = getattr(item, "module", None)
-    if not isinstance(module, ModuleType):
+def _codes(code: CodeType) -> Iterator[CodeType]:
+    yield code
+    for const in code.co_consts:
+        if isinstance(const, CodeType):
+            yield from _codes(const)
+
+
+def _says_simulate(const: object) -> bool:
+    """The word as a constant, alone or in a constant tuple (``["simulate", ...]``)."""
+    if isinstance(const, (tuple, frozenset)):
+        return any(_says_simulate(k) for k in const)
+    return const == "simulate"
+
+
+def _reaches_dynamics(fn: object, seen: set[int]) -> bool:
+    """Whether ``fn``, or a function of its own module that it names, names a value of
+    plantrain.dynamics, or ``simulate`` (as a name, an attribute or a command-line word)."""
+    fn = getattr(getattr(fn, "hypothesis", None), "inner_test", fn)  # a @given test
+    fn = inspect.unwrap(fn) if callable(fn) else fn
+    code, names = getattr(fn, "__code__", None), getattr(fn, "__globals__", None)
+    if not isinstance(code, CodeType) or not isinstance(names, dict) or id(fn) in seen:
         return False
-    marks = getattr(module, "pytestmark", [])
-    marks = marks if isinstance(marks, list) else [marks]
-    return (
-        item.get_closest_marker("kernel") is not None
-        or any(m.name == "kernel" for m in marks)
-        or any(_from_dynamics(v) for v in vars(module).values())
-    )
+    seen.add(id(fn))
+    for c in _codes(code):
+        if "simulate" in c.co_names or any(_says_simulate(k) for k in c.co_consts):
+            return True
+        for name in c.co_names:
+            value = names.get(name)
+            if _from_dynamics(value):
+                return True
+            if getattr(value, "__globals__", None) is names and _reaches_dynamics(value, seen):
+                return True
+    return False
 
 
-def _module_name(item: pytest.Item) -> str | None:
-    module = getattr(item, "module", None)
-    return module.__name__ if isinstance(module, ModuleType) else None
+def _simulates(item: pytest.Item) -> bool:
+    """Marked ``kernel``, or its test function or one of its fixtures reaches the dynamics."""
+    if item.get_closest_marker("kernel") is not None:
+        return True
+    if not isinstance(item, pytest.Function):
+        return False
+    seen: set[int] = set()
+    fixtures = [
+        d.func for defs in item._fixtureinfo.name2fixturedefs.values() for d in defs
+    ]  # pytest keeps no public list of an item's fixture functions
+    return any(_reaches_dynamics(fn, seen) for fn in [item.function, *fixtures])
 
 
 @pytest.hookimpl(trylast=True)  # after -k / -m have deselected
 def pytest_collection_modifyitems(config: pytest.Config, items: list[pytest.Item]) -> None:
-    """The modules that simulate after the others; the warm-up started when both are
+    """The tests that simulate after the others; the warm-up started when both are
     selected."""
     global _warmup
-    kernel = frozenset(n for item in items if _simulates(item) and (n := _module_name(item)))
-    late = [item for item in items if _module_name(item) in kernel]
+    late = [item for item in items if _simulates(item)]
     if not late or len(late) == len(items):
         return
-    items[:] = [item for item in items if _module_name(item) not in kernel] + late
-    config.stash[_KERNEL_MODULES] = kernel
-    if os.environ.get("PLANTRAIN_TEST_WARMUP", "1") != "0" and _warmup is None:
+    ids = {item.nodeid for item in late}
+    items[:] = [item for item in items if item.nodeid not in ids] + late
+    config.stash[_LATE] = frozenset(ids)
+    wanted = os.environ.get("PLANTRAIN_TEST_WARMUP", "1") != "0"
+    if wanted and _warmup is None and "PYTEST_XDIST_WORKER" not in os.environ:
         _warmup = subprocess.Popen(
             [sys.executable, "-m", "plantrain", "simulate", str(_WARMUP_SCENARIO), "--quiet"],
             cwd=ROOT,
@@ -292,7 +326,7 @@ def _finish_warmup(timeout: float) -> None:
 
 def pytest_runtest_setup(item: pytest.Item) -> None:
     """A simulating test waits until the warm-up has written the kernel's cache."""
-    if _warmup is not None and _module_name(item) in item.config.stash.get(_KERNEL_MODULES, ()):
+    if _warmup is not None and item.nodeid in item.config.stash.get(_LATE, ()):
         _finish_warmup(timeout=600)
 
 
