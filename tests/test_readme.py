@@ -49,7 +49,11 @@ def test_ci_runs_the_readme_commands():
     assert len(readme) == 2, "the README opens with two commands: set up, then test"
     assert ci[:2] == readme  # verbatim, first; the gates follow
     assert "pytest" in readme[1]
-    assert ci[2:] == ["ruff check .", "ruff format --check $(git ls-files '*.py')", "mypy plantrain"]
+    assert ci[2:] == [
+        "ruff check .",
+        "ruff format --check $(git ls-files '*.py')",
+        "mypy plantrain",
+    ]
 
 
 def _commands() -> list[list[str]]:
