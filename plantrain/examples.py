@@ -137,8 +137,8 @@ def simple_set(
     input: str = "s",
     output: str = "c",
     *,
-    brakes: Iterable[str] = (),
-    clutches: Iterable[tuple[str, str]] = (),
+    brakes: Iterable[str | Mapping[str, Any]] = (),
+    clutches: Iterable[tuple[str, str] | Mapping[str, Any]] = (),
     teeth: Mapping[str, int] | None = None,
     module: float = 2.0e-3,
     radii: Mapping[str, float] | None = None,
@@ -154,9 +154,11 @@ def simple_set(
 
     Sizes: ``teeth`` (role → count, default sun 30, planet 21, ring 72) with ``module`` [m],
     or ``radii`` (role → base radius [m]) instead. A brake ``B_<body>`` per body in
-    ``brakes``, a clutch ``K_<a><b>`` per pair in ``clutches``; ``inertias`` override the
-    defaults per body id; the meshes' properties default to a stiffness of 3e8 N/m, the
-    ring's to the sun's. Willis: z_s·ω_s + z_r·ω_r = (z_s + z_r)·ω_c.
+    ``brakes``, a clutch ``K_<a><b>`` per pair in ``clutches`` (an entry given as a mapping
+    is taken as written: ``{"id": "B", "body": "r"}``); ``inertias`` override the defaults
+    per body id, and a new id is a shaft (e.g. ``{"in": 2e-3}``, joined by ``shafts``); the
+    meshes' properties default to a stiffness of 3e8 N/m, the ring's to the sun's. Willis:
+    z_s·ω_s + z_r·ω_r = (z_s + z_r)·ω_c.
 
     >>> from plantrain import examples
     >>> dt = examples.drivetrain(examples.simple_set, "s", "r", brakes=["c"])
@@ -196,10 +198,14 @@ def simple_set(
     springs = [dict(s) for s in shafts]
     if springs:
         out["shafts"] = springs
-    pairs = list(clutches)
-    if pairs:
-        out["clutches"] = [{"id": f"K_{a}{b}", "between": [a, b]} for a, b in pairs]
-    held = list(brakes)
+    joins = [dict(c) if isinstance(c, Mapping) else _clutch(*c) for c in clutches]
+    if joins:
+        out["clutches"] = joins
+    held = [dict(b) if isinstance(b, Mapping) else {"id": f"B_{b}", "body": b} for b in brakes]
     if held:
-        out["brakes"] = [{"id": f"B_{b}", "body": b} for b in held]
+        out["brakes"] = held
     return out
+
+
+def _clutch(a: str, b: str) -> dict[str, Any]:
+    return {"id": f"K_{a}{b}", "between": [a, b]}
