@@ -1,8 +1,9 @@
 """A simulation scenario bound to its drivetrain: what :func:`plantrain.load_scenario` gives.
 
 >>> import plantrain as pt
->>> sc = pt.load_scenario("paper-section4")  # doctest: +SKIP
->>> run = sc.simulate()                      # doctest: +SKIP
+>>> sc = pt.load_scenario("configs/paper_section4.yaml")  # doctest: +SKIP
+>>> run = sc.simulate(t_span=(0.0, 1.0))                   # doctest: +SKIP
+>>> later = sc.simulate(t_span=(1.0, 2.0), initial=run.snapshot(1.0))  # doctest: +SKIP
 """
 
 from __future__ import annotations
@@ -17,9 +18,7 @@ from .errors import Issue
 from .state import State
 
 if TYPE_CHECKING:
-    from .dynamics.simulate import SimulationResult
-
-    Snapshot = Any  # the dynamics' run state; see plantrain.dynamics
+    from .dynamics import SimulationResult, Snapshot
 
 
 @dataclass(frozen=True, eq=False)
@@ -85,7 +84,7 @@ def simulate(
     t1) [s] of it; from rest in its initial state, or from ``initial``: a
     :class:`~plantrain.dynamics.Snapshot` of a run (angles, speeds, locks), or a clutch
     :class:`State` (those elements engaged, speeds from the scenario)."""
-    from .dynamics.simulate import simulate as run
+    from .dynamics import simulate as run
 
     data = scenario.data
     if isinstance(initial, State):

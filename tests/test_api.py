@@ -180,3 +180,40 @@ def test_the_graph_view_is_frozen(ev):
     assert g is ev.graph()
     with pytest.raises(nx.NetworkXError, match="Frozen"):
         g.add_node("x")
+
+
+def test_draw_returns_its_figure_and_draws_into_given_axes(ev):
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig = ev.draw(["C_ru1", "C_co"])
+    assert fig.axes and fig.axes[0].has_data()
+    own, ax = plt.subplots()
+    assert ev.draw(ax=ax) is own
+    assert ax.has_data()
+    plt.close("all")
+
+
+def test_load_takes_the_planet_model():
+    lumped, apart = pt.load("ev-mst"), pt.load("ev-mst", planets="individual")
+    planets = sum(ps.planets for ps in lumped.sets)
+    lumped_planets = len(lumped.sets)  # one planet body per simple set in ev-mst
+    assert len(apart.graph()) - len(lumped.graph()) == planets - lumped_planets
+
+
+def test_a_scenario_runs_alike_twice_and_from_a_given_clutch_state(configs_dir):
+    from plantrain.dynamics import simulate as simulate_data
+
+    sc = pt.load_scenario(configs_dir / "paper_section4.yaml")
+    assert sc.data.initial_engaged == ["C_ru2"]
+    first, again = sc.simulate(t_span=(0.0, 0.3)), sc.simulate(t_span=(0.0, 0.3))
+    np.testing.assert_array_equal(first.omega, again.omega)
+    low = sc.drivetrain.gear(1)  # C_ru1 instead of the file's C_ru2
+    run = pt.simulate(sc, t_span=(0.0, 0.3), initial=low)
+    changed = sc.data.model_copy(update={"initial_engaged": ["C_ru1"]})
+    expected = simulate_data(changed, sc.drivetrain.transmission, t_span=(0.0, 0.3))
+    np.testing.assert_array_equal(run.omega, expected.omega)
+    assert not np.array_equal(run.omega, first.omega)
+    assert sc.data.initial_engaged == ["C_ru2"]  # the scenario itself is unchanged
