@@ -282,6 +282,40 @@ def test_every_loss_of_a_lossy_run_closes_the_balance(tmp_path):
 # --------------------------------------------------------------------------- drag
 
 
+@pytest.mark.parametrize("shaft", [None, {"stiffness": 2e3, "damping": 0.5}],
+                         ids=["rigid", "shaft"])  # fmt: skip
+def test_a_strong_clutch_locks_at_its_slip_zero_within_the_finest_step(tmp_path, shaft):
+    """A friction clutch engaged (fill time 0) at a slip of 1 rad/s with a capacity that
+    stops the slip within 0.3 of the finest step: the step is not taken past the zero with
+    the friction torque still on (a negative slip loss, then a lock-up impact); the clutch
+    locks at the zero itself. Without the shaft the zero is at μ·Δω/capacity and the slip
+    loss all of ½μΔω²; with it, the zero of a run with 16 times finer events."""
+    h, levels, w0, t_on = 1e-4, 10, 1.0, 1e-3
+    fine = h / 2**levels
+    cap = MU * w0 / (0.3 * fine)
+    scenario = {
+        "duration": 2e-3, "step": h, "event_resolution": levels,
+        "initial_speeds": {"a": w0, "b": 0.0},
+        "schedule": [{"time": t_on, "engage": ["C"]}],
+        "elements": {"C": {"model": "friction", "capacity": float(cap), "fill_time": 0.0}},
+    }  # fmt: skip
+    r = _run(tmp_path, _two(shaft), scenario)
+    e = r.energy
+    scale = e["stored_initial"]
+    assert e["clutch_slip"] >= -1e-12 * scale
+    assert e["impacts"] <= 1e-9 * scale
+    assert abs(e["balance_error"]) < 1e-10 * scale  # Δq rounding times the capacity
+    locks = [t for t, kind, what in r.events if kind == "lock" and what == "C"]
+    assert locks, r.events
+    if shaft is None:
+        assert e["clutch_slip"] == pytest.approx(0.5 * MU * w0**2, rel=1e-9)
+        zero = t_on + MU * w0 / cap
+    else:
+        finer = _run(tmp_path, _two(shaft), {**scenario, "event_resolution": levels + 4})
+        zero = [t for t, kind, what in finer.events if kind == "lock" and what == "C"][0]
+    assert 0.0 <= locks[0] - zero < 1e-2 * fine  # just past it (``zero._AIM``)
+
+
 @pytest.mark.parametrize("engaged", [False, True], ids=["apart", "clutched"])
 def test_aerodynamic_drag_on_two_bodies(tmp_path, engaged):
     """A vehicle load with drag on each shaft: each slows as ω₀/(1 + c·ω₀·t/I), or, clutched

@@ -4,8 +4,8 @@ Between events the reduced system is linear with fixed matrices, so one step is
 x ← Φ·x + Γa·u_k + Γb·u_{k+1} (the exact solution for forcing linear over the step). The
 loop also watches for the events that end a linear stretch (``detect``): a mesh entering or
 leaving its backlash band, a slipping friction element whose slip changes sign, a locked one
-whose torque exceeds its capacity. It stops before the step that crosses one, so the caller
-can locate the event by bisection.
+whose torque exceeds its capacity. It bisects a step that crosses one down to the finest;
+that is split at a contact change (``split``) and ends the call at a slip zero (``zero``).
 
 The energy terms of a step are integrated as exactly as the state (``booking``): the
 damping by a quadratic form, the work of forcing linear over the step from the mean angle
@@ -44,6 +44,7 @@ from .detect import (
     slip_reverses,
 )
 from .split import split_step
+from .zero import slip_zero
 
 _MAX = 1.7976931348623157e308  # the largest double: anything not below it is not finite
 
@@ -136,7 +137,7 @@ def _locks(lu, lcap, lconst, p, l1, c1):
 
 @njit(cache=True)
 def run(x, P, P_end, s, pattern, check_start, bank, forcing, meshes, slips, drags, linear,
-        settings, tally):  # fmt: skip
+        settings, tally, lead=None):  # fmt: skip
     """Advance state x (in place) from position P to P_end, in units of h/2^L from the first
     sample of ``forcing``; the arguments are the named tuples of ``arrays``.
 
@@ -149,7 +150,11 @@ def run(x, P, P_end, s, pattern, check_start, bank, forcing, meshes, slips, drag
     is returned to the caller with x just past it. With ``check_start`` the state at P is
     first checked for a slip or lock (the call after a new contact pattern was banked). Near
     a possible separation of a mesh in contact, or a slip reversal (faster than a step of h
-    may show), the step is halved, down to h/2^contact_levels.
+    may show), the step is halved, down to h/2^contact_levels. A slip that reverses within
+    the finest step ends the call at its zero (``zero``) when ``lead`` is given: x is then
+    the state there, ``lead[0]`` the fraction of the finest step from the position returned
+    to it (0 at any other return). Given in, ``lead[0]`` is where x is in the first finest
+    step (the call that goes on from a slip zero), whose rest is then the first step.
 
     Returns (status, position, bank index, records): ``STATUS_END`` at P_end,
     ``STATUS_EVENT`` for a slip or lock event, ``STATUS_NEW_PATTERN`` for a contact pattern
@@ -203,7 +208,11 @@ def run(x, P, P_end, s, pattern, check_start, bank, forcing, meshes, slips, drag
     sv1 = np.empty(nsr)
     sa1 = np.empty(nsr)
 
-    p = P / unit
+    a0 = 0.0  # the fraction of the first step already taken (an event at a slip zero)
+    if lead is not None:
+        a0 = lead[0]
+        lead[0] = 0.0
+    p = (P + a0) / unit
     _interp(usrc, p, us0)
     _interp(scap, p, sc0)
     if check_start:
@@ -220,6 +229,8 @@ def run(x, P, P_end, s, pattern, check_start, bank, forcing, meshes, slips, drag
     rk = np.empty((5, 3 * n + 1))  # RK4 stages for the split of event steps
     cross = np.empty(nb)  # where in an event step each mesh changes region
     cur = np.empty(nb, dtype=np.int64)  # the contact pattern along it
+    ue0 = np.empty(nu)  # the forcing as the split of an event step takes it
+    ue1 = np.empty(nu)
     next_rec = P + rec_every - (rec_offset + P) % rec_every  # the next output time
     while P < P_end:
         lev = floor
@@ -228,6 +239,8 @@ def run(x, P, P_end, s, pattern, check_start, bank, forcing, meshes, slips, drag
             lev += 1
         if lev < contact_levels:
             lev = separation_level(x, n, rb, rb0, band, pattern, ddot, h, lev, contact_levels)
+        if a0 > 0.0:
+            lev = levels  # the rest of the finest step that ended at a slip zero
         p = P / unit
         counts[COUNT_TRIED] += 1
         _drags(x, n, drag_idx, drag_cc, dv)
@@ -246,7 +259,18 @@ def run(x, P, P_end, s, pattern, check_start, bank, forcing, meshes, slips, drag
         span = span_units / unit
         _forcing(U, uc, p, span, u0, u1)
         _add_drags(drag_idx, dv, u0, u1)
-        _step(x, steps, s, lev, u0, u1, z, xn)
+        tau = span * h if a0 == 0.0 else (1.0 - a0) * span * h  # the step's length [s]
+        if a0 > 0.0:  # the rest of a finest step, from its slip zero: RK4, as a split
+            _interp(U, p, ue0)
+            _interp(U, p + span, ue1)
+            _add_drags(drag_idx, dv, ue0, ue1)
+            cross[:] = 2.0
+            split_step(x, y, ue0, ue1, span, h, n, kr, cr, c0, minv, rate, rb, rb0, kb, cb, band,
+                       pattern, pattern, cross, cur, rk, a0, 1.0)  # fmt: skip
+            for i in range(2 * n):
+                xn[i] = y[i]
+        else:
+            _step(x, steps, s, lev, u0, u1, z, xn)
         bad = _nonfinite(xn)
         if bad >= 0:
             fault[0] = bad
@@ -270,22 +294,47 @@ def run(x, P, P_end, s, pattern, check_start, bank, forcing, meshes, slips, drag
         # the finest step holds a contact change: redo it exactly, the old pattern up to
         # the crossing and the new one after it (several meshes in turn), so the event
         # time is not rounded to the step (the mesh damping force jumps there)
-        split = crossed and crossings(x, xn, n, rb, rb0, band, pattern, now, span * h, cross) > 0
+        split = crossed and crossings(x, xn, n, rb, rb0, band, pattern, now, tau, cross) > 0
+        if lead is not None and crossed and not split and nsr > 0:  # stop at a slip zero
+            _interp(U, p, ue0)
+            _interp(U, p + span, ue1)
+            _add_drags(drag_idx, dv, ue0, ue1)
+            r = slip_zero(x, xn, y, a0, u0, u1, ue0, ue1, span, h, n, kc, kr, cr, c0, minv,
+                          rate, rb, rb0, kb, cb, band, pattern, sr, ssign, rk)  # fmt: skip
+            if r > a0:  # (else no slip reversed: the step is taken whole)
+                _interp(usrc, p + r * span, us1)
+                _interp(scap, p + r * span, sc1)
+                for i in range(n):
+                    dq[i] = y[2 * n + i] / ((r - a0) * span * h)
+                acc[E_DAMPING] += y[3 * n]
+                work(x, y, dq, n, us0, us1, sc0, sc1, sr, ssign, smask, drag_idx, dv, acc)
+                for j in range(nb):
+                    va = mesh_motion(rb, rb0, j, x, n)[1]
+                    ddot[j] = (mesh_motion(rb, rb0, j, y, n)[1] - va) / ((r - a0) * span * h)
+                for i in range(2 * n):
+                    x[i] = y[i]
+                lead[0] = r
+                return STATUS_EVENT, P, s, nrec
         if split:
             counts[COUNT_CONTACT] += 1
             _interp(U, p, u0)
             _interp(U, p + span, u1)
             _add_drags(drag_idx, dv, u0, u1)
+            if a0 > 0.0:  # the crossings as fractions of the whole finest step
+                for j in range(nb):
+                    if cross[j] <= 1.0:
+                        cross[j] = a0 + (1.0 - a0) * cross[j]
             split_step(x, y, u0, u1, span, h, n, kr, cr, c0, minv, rate, rb, rb0, kb, cb, band,
-                       pattern, now, cross, cur, rk)  # fmt: skip
+                       pattern, now, cross, cur, rk, a0, 1.0)  # fmt: skip
             for i in range(2 * n):
                 xn[i] = y[i]
             bad = _nonfinite(xn)
             if bad >= 0:
                 fault[0] = bad
                 return STATUS_NONFINITE, P + span_units, s, nrec
+        if split or a0 > 0.0:  # a step taken by RK4: its energy terms along
             for i in range(n):
-                dq[i] = y[2 * n + i] / (span * h)
+                dq[i] = y[2 * n + i] / tau
             acc[E_DAMPING] += y[3 * n]
             work(x, xn, dq, n, us0, us1, sc0, sc1, sr, ssign, smask, drag_idx, dv, acc)
         else:
@@ -297,13 +346,14 @@ def run(x, P, P_end, s, pattern, check_start, bank, forcing, meshes, slips, drag
             for i in range(2 * n):  # finite, and it shows what overflowed
                 x[i] = xn[i]
             return STATUS_NONFINITE, P + span_units, s, nrec
+        a0 = 0.0
         for i in range(nu):
             us0[i] = us1[i]
         for i in range(sc0.size):
             sc0[i] = sc1[i]
         for j in range(nb):
             va = mesh_motion(rb, rb0, j, x, n)[1]
-            ddot[j] = (mesh_motion(rb, rb0, j, xn, n)[1] - va) / (span * h)
+            ddot[j] = (mesh_motion(rb, rb0, j, xn, n)[1] - va) / tau
         for i in range(2 * n):
             x[i] = xn[i]
         P += span_units

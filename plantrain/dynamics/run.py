@@ -77,6 +77,7 @@ class Run:
         self.kinetic = 0.0
         self.stored_initial: float | None = None  # before any impact at the start
         self.t_now = self.time(self.units(span[0]))  # where the run is, for an overflow
+        self.lead = np.zeros(1)  # x is this fraction of a finest step past the position
         self.now: State | None = None
         self.steps_taken = 0
         self.progress = progress
@@ -228,7 +229,7 @@ class Run:
             sys, pos, event, rec_t, rec_x = self.advance(sys, x, pos, stop, chunk, stride)
             seg_t.append(rec_t)
             seg_x.append(rec_x)
-            t = self.time(pos)
+            t = self.time(pos) + float(self.lead[0]) * self.h / (1 << self.levels)
             self.t_now, self.now = t, (sys, x)
             if not event and pos != stop:
                 chunk = min(2 * chunk, _MAX_CHUNK)
@@ -267,7 +268,8 @@ class Run:
         ``chunk`` steps of h; x is updated in place.
 
         Returns (system reached, position reached, True if that is a slip/lock event, record
-        times, record states)."""
+        times, record states). A run from a slip zero (``lead``) first takes the rest of its
+        finest step; an event at a slip zero leaves ``lead`` set for the next call."""
         model, sw = self.model, self.sw
         unit = 1 << self.levels
         g0 = pos // unit  # the chunk's samples sit on the grid of h from step g0
@@ -303,7 +305,7 @@ class Run:
             P0 = P
             status, P, s, nrec = _kernel.run(
                 x, P, P_end, s, pattern, banked, bank.arrays(self.theta0), forcing, meshes,
-                slips, lock_set.drags, linear, settings, tally,
+                slips, lock_set.drags, linear, settings, tally, self.lead,
             )  # fmt: skip
             self.steps_taken += -(-(P - P0) // unit)
             rec_t.append((g0 + tally.rec_p[:nrec]) * self.h)

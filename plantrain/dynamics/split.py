@@ -69,29 +69,31 @@ def _rk4(y, a, b, tau, u0, u1, n, kr, cr, c0, minv, rb, rb0, kb, cb, band, patte
 
 @njit(cache=True)
 def split_step(x, y, u0, u1, span, h, n, kr, cr, c0, minv, rate, rb, rb0, kb, cb, band, pattern,
-               now, cross, cur, work):  # fmt: skip
+               now, cross, cur, work, a0=0.0, b1=1.0):  # fmt: skip
     """The step of ``span`` (in units of h) from x, whose meshes change from ``pattern`` to
     ``now`` at the fractions ``cross`` of it (2: no change; overwritten), into y = (q, q̇,
     ∫(q − q0)dt, ∫ damping power dt) at its end. RK4 pieces with ω·τ ≤ 0.02 for the fastest
     rate of any pattern: local error (ω·τ)⁵/120 ≈ 3e-11 relative; the damping integrated
-    along with the mesh damping of each piece's pattern."""
+    along with the mesh damping of each piece's pattern. Only fractions [a0, b1] of the step
+    are taken (x is the state at a0): the rest of a step after a slip zero, or the part up
+    to it."""
     for i in range(2 * n):
         y[i] = x[i]
     for i in range(2 * n, 3 * n + 1):
         y[i] = 0.0
     for i in range(pattern.size):
         cur[i] = pattern[i]
-    a = 0.0
+    a = a0
     while True:  # each changed mesh switches at its own crossing, in order
-        j = np.argmin(cross)
-        b = min(cross[j], 1.0)
+        j = np.argmin(cross) if cross.size > 0 else -1  # no meshes: one stretch
+        b = min(cross[j], b1) if j >= 0 else b1
         pieces = max(1, int(np.ceil(rate * (b - a) * span * h / 0.02)))
         for k in range(pieces):
             a_k = a + (b - a) * k / pieces
             b_k = a + (b - a) * (k + 1) / pieces
             _rk4(y, a_k, b_k, span * h, u0, u1, n, kr, cr, c0, minv, rb, rb0, kb, cb, band, cur,
                  x, work)  # fmt: skip
-        if cross[j] > 1.0:
+        if j < 0 or cross[j] > b1:
             break
         cur[j] = now[j]
         cross[j] = 2.0
