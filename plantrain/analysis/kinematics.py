@@ -347,7 +347,7 @@ def state_count(source: nx.MultiGraph | Transmission) -> int:
     2^MAX_ENUMERATED_ELEMENTS states, ask for ``--state`` instead.
     """
     if isinstance(source, Transmission):
-        return 2 ** (len(source.clutches) + len(source.brakes))
+        return 2 ** len(source.element_ids)
     return 2 ** len(element_ids(source))
 
 

@@ -22,7 +22,7 @@ import scipy.sparse.linalg
 
 from ..config.schema import GROUND
 from ..structure.assembly import incidence_matrix, mesh_row
-from ..structure.graph import MeshEdge, coordinates_of, edges_of
+from ..structure.graph import MeshEdge, coordinates_of, edges_of, element_edges
 from ..structure.topology import merge
 from .linalg import null_space
 
@@ -81,11 +81,7 @@ def rigid_model(g: nx.MultiGraph) -> RigidModel:
     kin, force, has_radii, exact = _mesh_rows(meshes, index, len(names))
     shafts = edges_of(g, "shaft")
     links = edges_of(g, "link")
-    elements = {
-        e.id: Element(e.id, kind, e.a, e.b)
-        for kind in ("clutch", "brake")
-        for e in edges_of(g, kind)
-    }
+    elements = {e.id: Element(e.id, e.kind, e.a, e.b) for e in element_edges(g)}
 
     base = merge(g, (), rigid_shafts=True)
     n0 = len(base.coordinates)

@@ -28,7 +28,7 @@ from ..config.scenario import (
 )
 from ..config.schema import GROUND, Transmission
 from ..structure.assembly import assemble
-from ..structure.graph import build_graph, coordinates_of, edges_of
+from ..structure.graph import build_graph, coordinates_of, edges_of, element_edges
 
 ALWAYS_ON = -1e9  # the apply time of an element applied before the run: full capacity
 
@@ -208,12 +208,7 @@ def build_model(sc: Scenario, t: Transmission) -> Model:
                 coulomb[load.body] = coulomb.get(load.body, 0.0) + load.rolling
             drag[i] += load.aero
     joints = _joints(sc, g, coulomb)
-    ideal = {
-        e.id
-        for kind in ("clutch", "brake")
-        for e in edges_of(g, kind)
-        if not _is_friction(sc, e.id)
-    }
+    ideal = {e.id for e in element_edges(g) if not _is_friction(sc, e.id)}
     return Model(
         scenario=sc, transmission=t, graph=g, names=tuple(names), m=_frozen(m),
         K_lin=_frozen(K_lin), C_lin=_frozen(C_lin), Rb=_frozen(R[~lin]),
@@ -236,13 +231,12 @@ def _joints(sc: Scenario, g: nx.MultiGraph, coulomb: dict[str, float]) -> dict[s
     for body, static in coulomb.items():
         if static > 0:
             joints[f"friction:{body}"] = Joint(f"friction:{body}", body, GROUND, None, static)
-    for kind in ("clutch", "brake"):
-        for e in edges_of(g, kind):
-            spec = sc.elements.get(e.id)
-            if spec is not None and spec.model == "friction":
-                assert spec.capacity is not None  # the scenario's check: friction needs it
-                joints[e.id] = Joint(
-                    e.id, e.a, e.b, e.id, spec.mu * spec.capacity, spec.fill_time,
-                    spec.release_time,
-                )  # fmt: skip
+    for e in element_edges(g):
+        spec = sc.elements.get(e.id)
+        if spec is not None and spec.model == "friction":
+            assert spec.capacity is not None  # the scenario's check: friction needs it
+            joints[e.id] = Joint(
+                e.id, e.a, e.b, e.id, spec.mu * spec.capacity, spec.fill_time,
+                spec.release_time,
+            )  # fmt: skip
     return joints

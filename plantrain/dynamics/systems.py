@@ -16,7 +16,7 @@ import numpy as np
 
 from ..config.schema import GROUND
 from ..errors import SolverError
-from ..structure.graph import edges_of
+from ..structure.graph import edges_of, element_edges
 from ..structure.topology import merge
 from .arrays import BankArrays, Drags, Meshes
 from .kernel import _code
@@ -91,9 +91,7 @@ def _lock_weights(
     g = model.graph
     ideal = set(ideal)
     joins: list[tuple[str, str, str | None]] = [(lk.a, lk.b, None) for lk in edges_of(g, "link")]
-    joins += [
-        (e.a, e.b, None) for k in ("clutch", "brake") for e in edges_of(g, k) if e.id in ideal
-    ]
+    joins += [(e.a, e.b, None) for e in element_edges(g) if e.id in ideal]
     joins += [(model.joints[k].a, model.joints[k].b, k) for k in locked]
     MT = model.m[:, None] * T
     P = T @ (MT.T / m_r[:, None])  # T·M_r⁻¹·Tᵀ·M

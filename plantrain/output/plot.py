@@ -68,7 +68,7 @@ def _layout(t: Transmission, g: nx.MultiGraph) -> Position:
         body = g.nodes[name]["body"]
         if name not in pos and body in pos:
             x, y = pos[body]
-            k = int(name.rsplit(".", 1)[1])
+            k = g.nodes[name]["copy"]
             pos[name] = (x + 0.12 * (k - 1), y + 0.18 * (k - 1))
     return pos
 
