@@ -384,8 +384,7 @@ def test_the_compiled_loop_stops_at_the_first_step_that_is_not_finite():
     finite state; the step's end is returned as the position."""
     h, levels, nh = 0.1, 4, 10
     kr, cr, minv = np.zeros((1, 1)), np.zeros((1, 1)), np.array([1.0])
-    steps = _levels.step_levels(kr, cr, minv, h / 2**levels, levels)[None]
-    forms = _levels.energy_levels(kr, cr, minv, h / 2**levels, levels)[None]
+    steps, forms = (a[None] for a in _levels.levels(kr, cr, minv, h / 2**levels, levels))
     x = np.array([0.0, 1.7e308])
     fault = np.full(1, 7, dtype=np.int64)
     status, P, _, _ = _kernel.run(
@@ -426,10 +425,8 @@ def refuse(self):
 caching._CacheLocator.ensure_cache_path = refuse
 import numpy as np
 from plantrain.dynamics import kernel as _kernel
-from plantrain.dynamics import expm as linalg
 pattern = np.array([1, -1, 0], dtype=np.int64)
 print(_kernel._code(pattern))
-print(linalg.expm_minus_identity(np.zeros((2, 2)))[0, 0])
 """
 
 
@@ -442,7 +439,7 @@ def test_kernels_compile_without_a_writable_cache_place(tmp_path):
     done = subprocess.run([sys.executable, "-c", _NO_LOCATOR], env=env, capture_output=True,
                           text=True, timeout=600)  # fmt: skip
     assert done.returncode == 0, done.stderr
-    assert done.stdout.split() == [str(2 * 1 + 0 * 3 + 1 * 9), "0.0"]
+    assert done.stdout.split() == [str(2 * 1 + 0 * 3 + 1 * 9)]
     notes = [line for line in done.stderr.splitlines() if line.strip()]
     assert len(notes) == 1 and "cache" in notes[0], done.stderr
     cached = list(tmp_path.rglob("*.nbi"))
