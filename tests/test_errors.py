@@ -8,10 +8,7 @@ opened: the message or hint must cite that line.
 
 from __future__ import annotations
 
-import os
 import re
-import subprocess
-import sys
 from pathlib import Path
 
 import pytest
@@ -155,43 +152,32 @@ def test_bad_file_raises_config_error_at_the_marked_line(name):
     assert str(info.value).startswith(f"{path}:{first.line}:")
 
 
-def run_cli(*args: str, cwd: Path | None = None) -> subprocess.CompletedProcess:
-    env = {k: v for k, v in os.environ.items() if k != "PLANTRAIN_DEBUG"}
-    return subprocess.run(
-        [sys.executable, "-m", "plantrain", *args],
-        capture_output=True,
-        text=True,
-        cwd=cwd,
-        env=env,
-        timeout=120,
-    )
-
-
-def assert_clean_failure(proc: subprocess.CompletedProcess) -> None:
-    assert proc.returncode == 2, proc.stderr
-    assert "Traceback" not in proc.stderr
-    assert "internal error" not in proc.stderr
-    assert proc.stderr.startswith("error: "), proc.stderr
+def assert_clean_failure(result) -> None:
+    """A refusal: exit 2 and an ``error:`` message, no traceback."""
+    assert result.code == 2, result.err
+    assert "Traceback" not in result.err
+    assert "internal error" not in result.err
+    assert result.err.startswith("error: "), result.err
 
 
 @pytest.mark.parametrize("name", sorted(CASES))
-def test_cli_validate_bad_file(name):
+def test_cli_validate_bad_file(cli, name):
     path = BAD / name
     line = marker_line(path.read_text(encoding="utf-8"))
-    proc = run_cli("validate", str(path))
-    assert_clean_failure(proc)
-    first = proc.stderr.splitlines()[0]
+    result = cli("validate", str(path))
+    assert_clean_failure(result)
+    first = result.err.splitlines()[0]
     # error: FILE:LINE:COL: field.path: message
     field = r"(?:\(top level\)|[\w.\[\]-]+)"
     assert re.match(rf"error: {re.escape(str(path))}:{line}:\d+: {field}: \S", first), first
-    assert "\n    hint: " in proc.stderr
+    assert "\n    hint: " in result.err
 
 
-def test_cli_validate_good_file():
-    proc = run_cli("validate", str(GOOD))
-    assert proc.returncode == 0, proc.stderr
-    assert proc.stdout.startswith("ok: ")
-    assert proc.stderr == ""
+def test_cli_validate_good_file(cli):
+    result = cli("validate", str(GOOD))
+    assert result.code == 0, result.err
+    assert result.out.startswith("ok: ")
+    assert result.err == ""
 
 
 def test_good_file_loads_without_warnings():
@@ -201,32 +187,32 @@ def test_good_file_loads_without_warnings():
     assert t.element_ids == ["B_ring"]
 
 
-def test_cli_unknown_engage():
-    proc = run_cli("matrices", str(GOOD), "--engage", "NOPE")
-    assert_clean_failure(proc)
-    assert "NOPE" in proc.stderr
-    assert "B_ring" in proc.stderr  # says what can be engaged
-    assert proc.stdout == ""
+def test_cli_unknown_engage(cli):
+    result = cli("matrices", str(GOOD), "--engage", "NOPE")
+    assert_clean_failure(result)
+    assert "NOPE" in result.err
+    assert "B_ring" in result.err  # says what can be engaged
+    assert result.out == ""
 
 
-def test_cli_known_engage():
-    proc = run_cli("matrices", str(GOOD), "--engage", "B_ring")
-    assert proc.returncode == 0, proc.stderr
+def test_cli_known_engage(cli):
+    result = cli("matrices", str(GOOD), "--engage", "B_ring")
+    assert result.code == 0, result.err
 
 
-def test_cli_nonexistent_file(tmp_path):
-    proc = run_cli("validate", "nonexistent.yaml", cwd=tmp_path)
-    assert_clean_failure(proc)
-    assert "nonexistent.yaml" in proc.stderr
-    assert "cannot read" in proc.stderr
+def test_cli_nonexistent_file(cli, tmp_path):
+    result = cli("validate", "nonexistent.yaml", cwd=tmp_path)
+    assert_clean_failure(result)
+    assert "nonexistent.yaml" in result.err
+    assert "cannot read" in result.err
 
 
-def test_cli_unknown_preset(tmp_path):
-    proc = run_cli("validate", "not-a-preset", cwd=tmp_path)
-    assert_clean_failure(proc)
-    assert "not-a-preset" in proc.stderr
+def test_cli_unknown_preset(cli, tmp_path):
+    result = cli("validate", "not-a-preset", cwd=tmp_path)
+    assert_clean_failure(result)
+    assert "not-a-preset" in result.err
     for name in presets.available():
-        assert name in proc.stderr
+        assert name in result.err
 
 
 # ----------------------------------------------------- YAML oddities, from text
@@ -268,7 +254,7 @@ def test_yaml_oddities_are_config_errors(old, new, message):
 RADII = "radii: {sun: 0.02, planet: 0.015, ring: 0.05}"
 
 
-def test_ring_fit_warning(tmp_path):
+def test_ring_fit_warning(cli, tmp_path):
     # sun + 2·planet = 0.05 m; a 0.053 m ring is 6 % off
     assert MINIMAL.count(RADII) == 1
     text = MINIMAL.replace(RADII, RADII.replace("ring: 0.05", "ring: 0.053"))
@@ -284,10 +270,10 @@ def test_ring_fit_warning(tmp_path):
     assert w.path == ("planetary_sets", 0, "radii", "ring")
     assert w.hint
 
-    proc = run_cli("validate", str(path))
-    assert proc.returncode == 0, proc.stderr
-    assert proc.stderr.startswith(f"warning: {path}:{w.line}:")
-    assert "Traceback" not in proc.stderr
+    result = cli("validate", str(path))
+    assert result.code == 0, result.err
+    assert result.err.startswith(f"warning: {path}:{w.line}:")
+    assert "Traceback" not in result.err
 
 
 def test_ring_within_tolerance_has_no_warning():

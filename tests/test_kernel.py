@@ -13,7 +13,6 @@ import numpy as np
 import pytest
 
 from plantrain.dynamics import kernel as _kernel
-from plantrain.dynamics import levels as _levels
 from plantrain.dynamics.arrays import (
     COUNT_TRIED,
     N_COUNTS,
@@ -28,6 +27,7 @@ from plantrain.dynamics.arrays import (
     Slips,
     Tally,
 )
+from plantrain.dynamics.levels import levels as build_levels
 
 
 def _graze(eps: float, phase: float) -> tuple[int, np.ndarray]:
@@ -41,9 +41,10 @@ def _graze(eps: float, phase: float) -> tuple[int, np.ndarray]:
         np.zeros(1),
     )
     patterns = (0, 1, -1)
-    steps, forms = (np.array([
-        f(kr + (kb[0] if p else 0.0), cr, minv, h / 2**levels, levels) for p in patterns
-    ]) for f in (_levels.step_levels, _levels.energy_levels))  # fmt: skip
+    # the rows as the simulation builds them (one call of levels per pattern, as System does)
+    rows = [build_levels(kr + (kb[0] if p else 0.0), cr, minv, h / 2**levels, levels)
+            for p in patterns]  # fmt: skip
+    steps, forms = (np.array([r[k] for r in rows]) for k in (0, 1))
     kcs = np.array([np.hstack([kr + (kb[0] if p else 0.0), cr]) for p in patterns])
     uconst = np.array([[kb[0] * p * b] for p in patterns])
     a = b * (1 + eps)
@@ -63,6 +64,7 @@ def _graze(eps: float, phase: float) -> tuple[int, np.ndarray]:
         Settings(h, 4, (1 << levels) * 10**6, 0),
         Tally(np.zeros((4, 2)), np.zeros(4), np.zeros(N_ENERGY), counts, np.zeros(1),
               np.zeros(1, dtype=np.int64)),
+        np.zeros(1),  # lead, given as the simulation gives it (one compiled specialization)
     )  # fmt: skip
     assert status == STATUS_END and P == nh << levels
     return int(counts[COUNT_TRIED]), x

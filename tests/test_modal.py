@@ -13,8 +13,6 @@ hand from the mesh deflections
 import dataclasses
 import json
 import math
-import subprocess
-import sys
 from pathlib import Path
 
 import numpy as np
@@ -685,20 +683,10 @@ def test_derived_teeth_mesh_orders_of_ev_mst_gear_1(ev):
 # ------------------------------------------------------------------------------- CLI
 
 
-def run_cli(*args):
-    return subprocess.run(
-        [sys.executable, "-m", "plantrain", *args],
-        capture_output=True,
-        text=True,
-        cwd=ROOT,
-        timeout=60,
-    )
-
-
-def test_cli_modal_json():
-    r = run_cli("modal", "configs/paper_section3d.yaml", "--engage", "C_ru1", "--json")
-    assert r.returncode == 0, r.stderr
-    d = json.loads(r.stdout)
+def test_cli_modal_json(cli, repo_root):
+    r = cli("modal", "configs/paper_section3d.yaml", "--engage", "C_ru1", "--json", cwd=repo_root)
+    assert r.code == 0, r.err
+    d = json.loads(r.out)
     for key in (
         "engaged",
         "coordinates",
@@ -719,10 +707,10 @@ def test_cli_modal_json():
     assert np.array(d["shapes"]).shape == (3, 3)
 
 
-def test_cli_modal_all_gears_json():
-    r = run_cli("modal", "ev-mst", "--all-gears", "--json")
-    assert r.returncode == 0, r.stderr
-    d = json.loads(r.stdout)
+def test_cli_modal_all_gears_json(cli, repo_root):
+    r = cli("modal", "ev-mst", "--all-gears", "--json", cwd=repo_root)
+    assert r.code == 0, r.err
+    d = json.loads(r.out)
     assert list(d) == ["gears"]
     assert len(d["gears"]) == 9
     for gear in d["gears"]:
@@ -732,9 +720,9 @@ def test_cli_modal_all_gears_json():
     assert all("mac_with_previous" in gear for gear in d["gears"][1:])
 
 
-def test_cli_campbell_writes_png(tmp_path):
+def test_cli_campbell_writes_png(cli, repo_root, tmp_path):
     out = tmp_path / "c.png"
-    r = run_cli("campbell", "ev-mst", "--speed", "0:6000rpm", "-o", str(out))
-    assert r.returncode == 0, r.stderr
+    r = cli("campbell", "ev-mst", "--speed", "0:6000rpm", "-o", str(out), cwd=repo_root)
+    assert r.code == 0, r.err
     assert out.exists() and out.stat().st_size > 0
     assert out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
