@@ -21,7 +21,7 @@ import scipy.linalg
 import yaml
 
 import plantrain as pt
-from plantrain import structure
+from plantrain import examples, structure
 from plantrain.analysis.campbell import campbell, crossings, mesh_orders, teeth_from_radius
 from plantrain.analysis.kinematics import analyse_state, rigid_model
 from plantrain.analysis.modal import mac, modes
@@ -44,7 +44,7 @@ def solve(source, engaged=(), planets="lumped"):
     return g, full, system, modes(full, system)
 
 
-def simple_set_yaml(
+def simple_set_data(
     *,
     rs,
     rp,
@@ -64,30 +64,25 @@ def simple_set_yaml(
     cc=0.0,
 ):
     """One simple set, ring brake B, sun and carrier tied to ground by shafts ks and kc."""
-    return f"""
-title: single simple set, ring held, sun and carrier on shafts to ground
-input: s
-output: c
-bodies:
-  - {{id: s, kind: sun,     inertia: {Is!r}}}
-  - {{id: p, kind: planet,  inertia: {Ip!r}}}
-  - {{id: c, kind: carrier, inertia: {Ic!r}}}
-  - {{id: r, kind: ring,    inertia: {Ir!r}}}
-planetary_sets:
-  - id: ps
-    carrier: c
-    members: {{sun: s, planet: p, ring: r}}
-    planets: {n}
-    radii: {{sun: {rs!r}, planet: {rp!r}, ring: {rr!r}}}
-    meshes:
-      sun_planet:  {{stiffness: {ksp!r}, damping: {csp!r}}}
-      ring_planet: {{stiffness: {krp!r}, damping: {crp!r}}}
-shafts:
-  - {{id: ks, between: [s, ground], stiffness: {ks!r}, damping: {cs!r}}}
-  - {{id: kc, between: [c, ground], stiffness: {kc!r}, damping: {cc!r}}}
-brakes:
-  - {{id: B, body: r}}
-"""
+    return examples.simple_set(
+        radii={"sun": rs, "planet": rp, "ring": rr},
+        planets=n,
+        inertias={"s": Is, "p": Ip, "c": Ic, "r": Ir},
+        sun_planet={"stiffness": ksp, "damping": csp},
+        ring_planet={"stiffness": krp, "damping": crp},
+        shafts=[
+            {"id": "ks", "between": ["s", "ground"], "stiffness": ks, "damping": cs},
+            {"id": "kc", "between": ["c", "ground"], "stiffness": kc, "damping": cc},
+        ],
+        brakes=[{"id": "B", "body": "r"}],
+        set_id="ps",
+        title="single simple set, ring held, sun and carrier on shafts to ground",
+    )
+
+
+def transmission(data):
+    """The validated transmission of a builder's data."""
+    return pt.Drivetrain.from_dict(data).transmission
 
 
 def lumped_KM(*, rs, rp, rr, Is, Ip, Ic, n, ksp, krp, ks, kc, **_):
@@ -297,20 +292,18 @@ def test_tie_up_and_drive_states_count_every_coordinate(ev, state, kind, n_reduc
 
 # --------------------------------------------------- 3. two-inertia shaft, energy shares
 
-TWO_INERTIA = """
-title: two inertias on one shaft
-input: a
-output: b
-bodies:
-  - {id: a, kind: shaft, inertia: 0.02}
-  - {id: b, kind: other, inertia: 0.05}
-shafts:
-  - {id: k, between: [a, b], stiffness: 1.0e4}
-"""
+TWO_INERTIA = examples.two_inertias(
+    0.02,
+    0.05,
+    clutch=False,
+    stiffness=1.0e4,
+    kinds=("shaft", "other"),
+    title="two inertias on one shaft",
+)
 
 
 def test_two_inertia_shaft_closed_form():
-    t = pt.loads(TWO_INERTIA).transmission
+    t = transmission(TWO_INERTIA)
     assert t.planetary_sets == []
     _, _, system, m = solve(t)
     I1, I2, k = 0.02, 0.05, 1.0e4
@@ -353,7 +346,7 @@ def test_energy_shares_sum_to_one_in_ev_mst_gear(ev):
 
 @pytest.fixture(scope="module")
 def own_set():
-    return pt.loads(simple_set_yaml(**OWN)).transmission
+    return transmission(simple_set_data(**OWN))
 
 
 def test_lumped_set_matches_hand_matrices(own_set):
@@ -433,7 +426,7 @@ def test_stiffness_proportional_damping_from_yaml_single_set():
     params.update(
         csp=beta * OWN["ksp"], crp=beta * OWN["krp"], cs=beta * OWN["ks"], cc=beta * OWN["kc"]
     )
-    _, _, system, m = solve(pt.loads(simple_set_yaml(**params)).transmission, ["B"])
+    _, _, system, m = solve(transmission(simple_set_data(**params)), ["B"])
     np.testing.assert_allclose(system.C, beta * system.K, rtol=1e-12, atol=1e-15)
     zeta = beta * m.omega / 2
     np.testing.assert_allclose(m.damping_ratios, zeta, rtol=1e-6)
@@ -556,33 +549,21 @@ def test_mac_between_neighbouring_gears(ev):
 # ------------------------------------------------------------------------- 7. Campbell
 
 ZS, ZP, ZR = 30, 21, 72
-TOOTHED = f"""
-title: one simple set with teeth, sun in, carrier out, ring held
-input: s
-output: c
-bodies:
-  - {{id: s, kind: sun,     inertia: 2.0e-4}}
-  - {{id: p, kind: planet,  inertia: 4.0e-5}}
-  - {{id: c, kind: carrier, inertia: 3.0e-3}}
-  - {{id: r, kind: ring,    inertia: 1.0e-2}}
-planetary_sets:
-  - id: ps
-    carrier: c
-    members: {{sun: s, planet: p, ring: r}}
-    planets: 3
-    teeth: {{sun: {ZS}, planet: {ZP}, ring: {ZR}}}
-    module: 1.5e-3
-    meshes:
-      sun_planet:  {{stiffness: 3.0e8}}
-      ring_planet: {{stiffness: 4.0e8}}
-brakes:
-  - {{id: B, body: r}}
-"""
+TOOTHED = examples.simple_set(
+    teeth={"sun": ZS, "planet": ZP, "ring": ZR},
+    module=1.5e-3,
+    inertias={"s": 2.0e-4, "p": 4.0e-5, "c": 3.0e-3, "r": 1.0e-2},
+    sun_planet={"stiffness": 3.0e8},
+    ring_planet={"stiffness": 4.0e8},
+    brakes=[{"id": "B", "body": "r"}],
+    set_id="ps",
+    title="one simple set with teeth, sun in, carrier out, ring held",
+)
 
 
 @pytest.fixture(scope="module")
 def toothed():
-    t = pt.loads(TOOTHED).transmission
+    t = transmission(TOOTHED)
     g = structure.build_graph(t)
     state = analyse_state(rigid_model(g), ["B"])
     return g, state
