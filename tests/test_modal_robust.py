@@ -20,7 +20,7 @@ import plantrain as pt
 import plantrain.analysis.damped as damped
 import plantrain.analysis.linalg as la
 import plantrain.analysis.modal as pm
-from plantrain import structure
+from plantrain import examples, structure
 from plantrain.analysis.linalg import generalized_modes, psd_factor
 from plantrain.config import presets
 from plantrain.output.cli import main
@@ -31,8 +31,9 @@ KSP, KRP, CMESH = 2.56e8, 3.87e8, 820.0
 
 
 def write(tmp_path, text, name="t.yaml"):
+    """The YAML text, or a builder's data, as a file of the test's folder."""
     path = tmp_path / name
-    path.write_text(text)
+    path.write_text(text if isinstance(text, str) else yaml.safe_dump(text, sort_keys=False))
     return str(path)
 
 
@@ -84,22 +85,10 @@ def ring_held_KM(Is, Ip, Ic):
     return K, np.diag([Is, N * Ip, Ic])
 
 
-def chain_yaml(m1, m2, k1, k2, c1=0.0, c2=0.0):
-    """Ground –k1– A –k2– B: the ground is body G, held by brake BG."""
-    m1, m2, k1, k2, c1, c2 = map(float, (m1, m2, k1, k2, c1, c2))
-    return f"""title: two-inertia chain
-input: A
-output: B
-bodies:
-  - {{id: G, kind: other, inertia: 1.0}}
-  - {{id: A, kind: other, inertia: {m1!r}}}
-  - {{id: B, kind: other, inertia: {m2!r}}}
-shafts:
-  - {{id: k1, between: [G, A], stiffness: {k1!r}, damping: {c1!r}}}
-  - {{id: k2, between: [A, B], stiffness: {k2!r}, damping: {c2!r}}}
-brakes:
-  - {{id: BG, body: G}}
-"""
+def chain_data(m1, m2, k1, k2, c1=0.0, c2=0.0):
+    """Ground –k1– A –k2– B: the ground is body G, held by brake BG; A is the input."""
+    data = examples.chain([m1, m2], [k1, k2], [c1, c2], title="two-inertia chain")
+    return data | {"input": "A"}
 
 
 def chain_omega(m1, m2, k1, k2):
@@ -213,7 +202,7 @@ def test_the_damped_solve_never_calls_the_generalized_eigensolver(monkeypatch):
 def test_two_dof_chain_closed_form_at_extreme_inertias(tmp_path, capsys, m1, m2):
     """ω spans up to 30 decades; each frequency to 1e-13 relative."""
     k1, k2 = 3.0e5, 5.0e4
-    code, d, err = run_modal(capsys, write(tmp_path, chain_yaml(m1, m2, k1, k2)), "BG")
+    code, d, err = run_modal(capsys, write(tmp_path, chain_data(m1, m2, k1, k2)), "BG")
     assert code == 0, err
     assert d["rigid_body_modes"] == 0
     np.testing.assert_allclose(d["frequencies_rad_s"], chain_omega(m1, m2, k1, k2), rtol=1e-13)
@@ -228,18 +217,8 @@ def test_free_three_body_chain_with_a_rigid_mode_at_extreme_inertias():
     """A (1e-30) –k1– B (1) –k2– C (1e30), free: ω = 0 and the roots of
     ω⁴ − [k1(1/m1 + 1/m2) + k2(1/m2 + 1/m3)]ω² + k1k2(m1 + m2 + m3)/(m1m2m3)."""
     m1, m2, m3, k1, k2 = 1e-30, 1.0, 1e30, 2.0e6, 7.0e5
-    t = pt.loads(
-        f"""title: free chain
-input: A
-output: C
-bodies:
-  - {{id: A, kind: other, inertia: {m1!r}}}
-  - {{id: B, kind: other, inertia: {m2!r}}}
-  - {{id: C, kind: other, inertia: {m3!r}}}
-shafts:
-  - {{id: k1, between: [A, B], stiffness: {k1!r}}}
-  - {{id: k2, between: [B, C], stiffness: {k2!r}}}
-"""
+    t = examples.drivetrain(
+        examples.chain, [m1, m2, m3], [k1, k2], grounded=False, title="free chain"
     ).transmission
     g = structure.build_graph(t)
     full = structure.assemble(g)
@@ -287,7 +266,7 @@ def test_two_dof_stiffness_proportional_damping(tmp_path, capsys, m1, m2):
     k1, k2 = 3.0e5, 5.0e4
     w = chain_omega(m1, m2, k1, k2)
     beta = 2 * 0.01 / w[0]
-    path = write(tmp_path, chain_yaml(m1, m2, k1, k2, c1=beta * k1, c2=beta * k2))
+    path = write(tmp_path, chain_data(m1, m2, k1, k2, c1=beta * k1, c2=beta * k2))
     code, d, err = run_modal(capsys, path, "BG")
     assert code == 0, err
     zeta = beta * w / 2
