@@ -32,7 +32,7 @@ import numpy as np
 import pytest
 
 import plantrain as pt
-from plantrain import structure
+from plantrain import examples, structure
 from plantrain.analysis.kinematics import analyse_all, analyse_state, gear_table, rigid_model
 
 # --------------------------------------------------------------------------- helpers
@@ -698,33 +698,26 @@ ZS, ZP, ZR = 30, 21, 72
 MODULE = 0.002
 
 
-def simple_yaml(inp, out, brakes=(), clutches=()):
-    """One simple set s/p/c/r (sun 30, planet 21, ring 72, module 2 mm)."""
-    lines = [
-        "title: one simple set",
-        f"input: {inp}",
-        f"output: {out}",
-        "bodies:",
-        "  - {id: s, kind: sun, inertia: 1.0e-4}",
-        "  - {id: p, kind: planet, inertia: 2.0e-5}",
-        "  - {id: c, kind: carrier, inertia: 3.0e-3}",
-        "  - {id: r, kind: ring, inertia: 1.2e-2}",
-        "mesh_defaults: {stiffness: 3.0e8, damping: 500}",
-        "planetary_sets:",
-        "  - {id: S, carrier: c, members: {sun: s, planet: p, ring: r}, planets: 3,",
-        f"     teeth: {{sun: {ZS}, planet: {ZP}, ring: {ZR}}}, module: {MODULE}}}",
-    ]
-    if clutches:
-        lines.append("clutches:")
-        lines += [f"  - {{id: K_{a}{b}, between: [{a}, {b}]}}" for a, b in clutches]
-    if brakes:
-        lines.append("brakes:")
-        lines += [f"  - {{id: B_{b}, body: {b}}}" for b in brakes]
-    return "\n".join(lines) + "\n"
+def simple_data(inp, out, brakes=(), clutches=()):
+    """One simple set s/p/c/r (sun 30, planet 21, ring 72, module 2 mm; meshes of 3e8 N/m
+    and 500 N·s/m), brakes B_<body>, clutches K_<a><b>."""
+    return examples.simple_set(
+        inp,
+        out,
+        brakes=brakes,
+        clutches=clutches,
+        teeth={"sun": ZS, "planet": ZP, "ring": ZR},
+        module=MODULE,
+        sun_planet={"stiffness": 3.0e8, "damping": 500.0},
+    )
 
 
-def one_state(yaml_text, engaged=None):
-    t = pt.loads(yaml_text).transmission
+def one_state(source, engaged=None):
+    """The rigid analysis of one state of YAML text or a builder's data (all its elements
+    engaged unless given)."""
+    t = (
+        pt.loads(source) if isinstance(source, str) else pt.Drivetrain.from_dict(source)
+    ).transmission
     g = structure.build_graph(t)
     return analyse_state(rigid_model(g), t.element_ids if engaged is None else engaged)
 
@@ -743,7 +736,7 @@ SIMPLE_CASES = [
 
 @pytest.mark.parametrize("inp, out, hold, ratio", SIMPLE_CASES)
 def test_willis_simple_set(inp, out, hold, ratio):
-    r = one_state(simple_yaml(inp, out, brakes=[hold]))
+    r = one_state(simple_data(inp, out, brakes=[hold]))
     assert r.kind == "drive"
     assert r.ratio_exact == ratio
     assert r.ratio == pytest.approx(float(ratio), rel=1e-12)
@@ -755,9 +748,9 @@ def test_willis_simple_set(inp, out, hold, ratio):
 
 
 def test_simple_set_open_is_neutral_and_all_held_ties_up():
-    assert one_state(simple_yaml("s", "c", brakes=["r"]), []).kind == "neutral"
-    assert one_state(simple_yaml("s", "c", brakes=["r", "c"])).kind == "tie-up"
-    assert one_state(simple_yaml("s", "c", brakes=["c"])).kind == "output-held"
+    assert one_state(simple_data("s", "c", brakes=["r"]), []).kind == "neutral"
+    assert one_state(simple_data("s", "c", brakes=["r", "c"])).kind == "tie-up"
+    assert one_state(simple_data("s", "c", brakes=["c"])).kind == "output-held"
 
 
 def test_simple_set_reaction_and_mesh_forces():
@@ -768,7 +761,7 @@ def test_simple_set_reaction_and_mesh_forces():
     delivers (1 + Z_r/Z_s). Both meshes carry the total tangential force T_in / r_s, with
     base radius r_s = m·z·cos 20°/2 (ring: (Z_r/Z_s) / r_r = 1/r_s as r_r/r_s = Z_r/Z_s).
     """
-    r = one_state(simple_yaml("s", "c", brakes=["r"]))
+    r = one_state(simple_data("s", "c", brakes=["r"]))
     assert r.reactions["B_r"] == pytest.approx(ZR / ZS, rel=1e-10)
     assert r.housing_torque == pytest.approx(-ZR / ZS, rel=1e-10)
     assert r.output_torque == pytest.approx(1 + ZR / ZS, rel=1e-10)
@@ -781,19 +774,21 @@ def test_simple_set_reaction_and_mesh_forces():
 
 def test_redundant_consistent_clutches():
     """Sun–carrier and carrier–ring clutches: either one locks the set; both are redundant."""
-    both = one_state(simple_yaml("s", "r", clutches=[("s", "c"), ("c", "r")]))
+    both = one_state(simple_data("s", "r", clutches=[("s", "c"), ("c", "r")]))
     assert both.kind == "drive"
     assert both.ratio == pytest.approx(1.0) and both.ratio_exact == 1
     assert both.indeterminate and both.redundancy == 1
     assert both.output_torque == pytest.approx(1.0)
     assert both.housing_torque == pytest.approx(0.0, abs=1e-12)
     for clutch in ("K_sc", "K_cr"):
-        one = one_state(simple_yaml("s", "r", clutches=[("s", "c"), ("c", "r")]), [clutch])
+        one = one_state(simple_data("s", "r", clutches=[("s", "c"), ("c", "r")]), [clutch])
         assert one.kind == "drive" and one.ratio_exact == 1
         assert not one.indeterminate and one.redundancy == 0
         assert one.output_torque == pytest.approx(1.0)
     # the gear table keeps only the determinate ones
-    t = pt.loads(simple_yaml("s", "r", clutches=[("s", "c"), ("c", "r")])).transmission
+    t = pt.Drivetrain.from_dict(
+        simple_data("s", "r", clutches=[("s", "c"), ("c", "r")])
+    ).transmission
     table = gear_table(analyse_all(structure.build_graph(t)))
     assert [g.name for g in table.forward] == ["1"]
     assert {frozenset(s) for s in table.forward[0].states} == {
@@ -1014,15 +1009,15 @@ def test_rigid_forces_are_the_stiff_limit_of_the_elastic_model():
 def test_ground_link_written_ground_first():
     """The schema accepts `between: [ground, r]` for a link; the rigid view should treat it
     like `[r, ground]` (ring held: sun in, carrier out, 1 + Zr/Zs)."""
-    text = simple_yaml("s", "c") + "links:\n  - {id: L, between: [ground, r]}\n"
-    r = one_state(text, [])
+    data = simple_data("s", "c") | {"links": [{"id": "L", "between": ["ground", "r"]}]}
+    r = one_state(data, [])
     assert r.kind == "drive" and r.ratio_exact == 1 + Zr / Zs
     assert r.output_torque == pytest.approx(1 + ZR / ZS)
 
 
 def test_ground_link_written_ground_last():
-    text = simple_yaml("s", "c") + "links:\n  - {id: L, between: [r, ground]}\n"
-    r = one_state(text, [])
+    data = simple_data("s", "c") | {"links": [{"id": "L", "between": ["r", "ground"]}]}
+    r = one_state(data, [])
     assert r.kind == "drive" and r.ratio_exact == 1 + Zr / Zs
     assert r.output_torque == pytest.approx(1 + ZR / ZS)
     assert r.housing_torque == pytest.approx(1 - (1 + ZR / ZS))
