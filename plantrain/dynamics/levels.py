@@ -24,19 +24,6 @@ def _balance(K, minv):
 
 
 @njit(cache=True)
-def step_levels(K, C, minv, tau, count):
-    """Step matrices of every bisection level, out[k] = [Φ | Γa | Γb] of a step
-    2^(count−k)·τ (``levels``)."""
-    return levels(K, C, minv, tau, count)[0]
-
-
-@njit(cache=True)
-def energy_levels(K, C, minv, tau, count):
-    """The energy rows of every bisection level (``levels``)."""
-    return levels(K, C, minv, tau, count)[1]
-
-
-@njit(cache=True)
 def levels(K, C, minv, tau, count):
     """The step matrices and the energy rows of every bisection level, for ẍ-form
     M_r·q̈ + C·q̇ + K·q = u with u linear over the step.
