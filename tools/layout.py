@@ -23,12 +23,15 @@ def modules() -> dict[str, Path]:
     return out
 
 
-def imports(name: str, path: Path) -> set[str]:
-    """The plantrain modules this module imports (at any depth of the file)."""
+def imports(name: str, path: Path, module_level: bool = False) -> set[str]:
+    """The plantrain modules this module imports: anywhere in the file, or with
+    ``module_level`` only by top-level statements (``if TYPE_CHECKING:`` blocks and function
+    bodies left out)."""
     is_pkg = path.name == "__init__.py"
     here = name.split(".") if is_pkg else name.split(".")[:-1]
+    tree = ast.parse(path.read_text())
     found = set()
-    for node in ast.walk(ast.parse(path.read_text())):
+    for node in _statements(tree, module_level):
         if isinstance(node, ast.ImportFrom):
             if node.level:
                 base = here[: len(here) - node.level + 1]
@@ -43,7 +46,25 @@ def imports(name: str, path: Path) -> set[str]:
     return found
 
 
+def _statements(tree: ast.Module, module_level: bool) -> list[ast.AST]:
+    if not module_level:
+        return list(ast.walk(tree))
+    out: list[ast.AST] = []
+    todo: list[ast.AST] = list(tree.body)
+    while todo:
+        node = todo.pop()
+        if isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef)):
+            continue
+        if isinstance(node, ast.If) and "TYPE_CHECKING" in ast.unparse(node.test):
+            todo.extend(node.orelse)
+            continue
+        out.append(node)
+        todo.extend(ast.iter_child_nodes(node))
+    return out
+
+
 def long_functions(path: Path, limit: int) -> list[tuple[str, int]]:
+    """(name, lines) of every function in ``path`` longer than ``limit`` lines."""
     out = []
     for node in ast.walk(ast.parse(path.read_text())):
         if isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef)):
