@@ -12,37 +12,22 @@ import pytest
 from pydantic import ValidationError
 
 import plantrain as pt
+from plantrain import examples
 from plantrain.analysis.kinematics import analyse_all, gear_table
 from plantrain.config.schema import Transmission
 from plantrain.structure import assemble, build_graph, merge, reduce
 
 
 def simple_set(zs: int = 30, zr: int = 78) -> dict:
-    """A sun-input, carrier-output simple set with a ring brake and a sun-carrier clutch."""
-    return {
-        "title": f"simple set {zs}/{zr}",
-        "input": "sun",
-        "output": "carrier",
-        "bodies": [
-            {"id": "sun", "kind": "sun", "inertia": 1e-3},
-            {"id": "planet", "kind": "planet", "inertia": 1e-4},
-            {"id": "carrier", "kind": "carrier", "inertia": 5e-3},
-            {"id": "ring", "kind": "ring", "inertia": 2e-2},
-        ],
-        "planetary_sets": [
-            {
-                "id": "PG",
-                "carrier": "carrier",
-                "members": {"sun": "sun", "planet": "planet", "ring": "ring"},
-                "planets": 3,
-                "teeth": {"sun": zs, "planet": (zr - zs) // 2, "ring": zr},
-                "module": 2e-3,
-            }
-        ],
-        "mesh_defaults": {"stiffness": 5e8},
-        "clutches": [{"id": "C1", "between": ["sun", "carrier"]}],
-        "brakes": [{"id": "B1", "body": "ring"}],
-    }
+    """Sun input, carrier output, a ring brake B1 and a sun-carrier clutch C1."""
+    return examples.simple_set(
+        "s",
+        "c",
+        teeth={"sun": zs, "planet": (zr - zs) // 2, "ring": zr},
+        clutches=[{"id": "C1", "between": ["s", "c"]}],
+        brakes=[{"id": "B1", "body": "r"}],
+        set_id="PG",
+    )
 
 
 @pytest.fixture(scope="module")
@@ -64,18 +49,18 @@ def test_from_dict_gives_the_willis_ratio_exactly():
 
 def test_from_dict_refuses_an_unknown_reference_by_its_field_path():
     data = simple_set()
-    data["brakes"] = [{"id": "B1", "body": "rign"}]
+    data["brakes"] = [{"id": "B1", "body": "rr"}]
     with pytest.raises(pt.ConfigError) as info:
         pt.Drivetrain.from_dict(data)
     (issue,) = info.value.issues
     assert issue.field == "brakes[0].body"
-    assert "rign" in issue.message and "ring" in (issue.hint or "")
+    assert "'rr'" in issue.message and "'r'" in (issue.hint or "")
 
 
 def test_a_transmission_built_in_code_is_checked_before_use():
     """A pydantic model built directly skips nothing once it becomes a Drivetrain."""
     data = simple_set()
-    data["clutches"] = [{"id": "C1", "between": ["sun", "nowhere"]}]
+    data["clutches"] = [{"id": "C1", "between": ["s", "nowhere"]}]
     t = Transmission.model_validate(data)  # field types only: no cross-references yet
     with pytest.raises(pt.ConfigError) as info:
         pt.Drivetrain(t)
