@@ -27,6 +27,7 @@ import pytest
 import yaml
 from scipy.integrate import solve_ivp
 
+from plantrain import examples
 from plantrain.config.scenario import load_scenario
 from plantrain.dynamics import kernel as _kernel
 from plantrain.dynamics import levels as _levels
@@ -65,25 +66,6 @@ def _run(tmp_path: Path, transmission: dict, scenario: dict):
     return simulate(sc, t)
 
 
-def _two(shaft: dict | None = None, clutch: bool = True) -> dict:
-    """Shafts a and b; a clutch C between them; optionally a torsion shaft k between them."""
-    out = {
-        "title": "two inertias",
-        "citation": "test",
-        "input": "a",
-        "output": "b",
-        "bodies": [
-            {"id": "a", "kind": "shaft", "inertia": I1},
-            {"id": "b", "kind": "shaft", "inertia": I2},
-        ],
-    }
-    if clutch:
-        out["clutches"] = [{"id": "C", "between": ["a", "b"]}]
-    if shaft:
-        out["shafts"] = [{"id": "k", "between": ["a", "b"], **shaft}]
-    return out
-
-
 def _loss_sum(e: dict) -> float:
     return e["damping"] + e["clutch_slip"] + e["friction"] + e["drag"] + e["impacts"]
 
@@ -101,7 +83,7 @@ def test_an_ideal_clutch_closed_at_t0_books_its_impact(tmp_path, how):
         scenario["initial_engaged"] = ["C"]
     else:
         scenario["schedule"] = [{"time": 0.0, "engage": ["C"]}]
-    e = _run(tmp_path, _two(), scenario).energy
+    e = _run(tmp_path, examples.two_inertias(I1, I2), scenario).energy
     before = 0.5 * I1 * w1**2 + 0.5 * I2 * w2**2
     loss = 0.5 * MU * (w1 - w2) ** 2
     assert e["stored_initial"] == pytest.approx(before, rel=1e-12)
@@ -112,30 +94,13 @@ def test_an_ideal_clutch_closed_at_t0_books_its_impact(tmp_path, how):
 
 def _ring_train() -> dict:
     """One simple set, sun on the input, carrier on the output, a ring brake."""
-    mesh = {"stiffness": 1e5, "damping": 2.0, "backlash": 0.0}
-    return {
-        "title": "one simple set",
-        "citation": "test",
-        "input": "s",
-        "output": "c",
-        "bodies": [
-            {"id": "s", "kind": "sun", "inertia": 1e-3},
-            {"id": "p", "kind": "planet", "inertia": 2e-4},
-            {"id": "c", "kind": "carrier", "inertia": 4e-3},
-            {"id": "r", "kind": "ring", "inertia": 6e-3},
-        ],
-        "planetary_sets": [
-            {
-                "id": "g",
-                "carrier": "c",
-                "members": {"sun": "s", "planet": "p", "ring": "r"},
-                "planets": 3,
-                "radii": {"sun": 0.02, "planet": 0.015, "ring": 0.05},
-                "meshes": {"sun_planet": dict(mesh), "ring_planet": dict(mesh)},
-            }
-        ],
-        "brakes": [{"id": "B_r", "body": "r"}],
-    }
+    return examples.simple_set(
+        brakes=["r"],
+        radii={"sun": 0.02, "planet": 0.015, "ring": 0.05},
+        inertias={"s": 1e-3, "p": 2e-4, "c": 4e-3, "r": 6e-3},
+        sun_planet={"stiffness": 1e5, "damping": 2.0, "backlash": 0.0},
+        set_id="g",
+    )
 
 
 def test_a_brake_on_a_spinning_ring_at_t0_books_its_impact(tmp_path):
@@ -172,7 +137,7 @@ def test_damping_of_a_stiff_shaft_at_a_long_step(tmp_path, wh, resolution):
     k, c = MU * w * w, 2 * zeta * MU * w
     r = _run(
         tmp_path,
-        _two({"stiffness": float(k), "damping": float(c)}, clutch=False),
+        examples.two_inertias(I1, I2, clutch=False, stiffness=k, damping=c),
         {"duration": n_steps * h, "step": h, "sample_rate": 1 / h,
          "event_resolution": resolution, "contact_refinement": 1,
          "initial_speeds": {"a": dw, "b": 0.0}},
@@ -215,7 +180,7 @@ def test_a_ramp_torque_on_a_stiff_shaft_against_a_fine_reference(tmp_path):
     t0, t1, tau1, T = 0.2, 0.7, 3.0, 1.0
     r = _run(
         tmp_path,
-        _two({"stiffness": float(k), "damping": float(c)}, clutch=False),
+        examples.two_inertias(I1, I2, clutch=False, stiffness=k, damping=c),
         {"duration": T, "step": h, "sample_rate": 1 / h,
          "initial_speeds": {"a": 2.0, "b": 1.0},
          "torques": [{"type": "ramp", "body": "a", "start": t0, "end": t1,
@@ -299,7 +264,7 @@ def test_a_strong_clutch_locks_at_its_slip_zero_within_the_finest_step(tmp_path,
         "schedule": [{"time": t_on, "engage": ["C"]}],
         "elements": {"C": {"model": "friction", "capacity": float(cap), "fill_time": 0.0}},
     }  # fmt: skip
-    r = _run(tmp_path, _two(shaft), scenario)
+    r = _run(tmp_path, examples.two_inertias(I1, I2, **(shaft or {})), scenario)
     e = r.energy
     scale = e["stored_initial"]
     assert e["clutch_slip"] >= -1e-12 * scale
@@ -311,7 +276,11 @@ def test_a_strong_clutch_locks_at_its_slip_zero_within_the_finest_step(tmp_path,
         assert e["clutch_slip"] == pytest.approx(0.5 * MU * w0**2, rel=1e-9)
         zero = t_on + MU * w0 / cap
     else:
-        finer = _run(tmp_path, _two(shaft), {**scenario, "event_resolution": levels + 4})
+        finer = _run(
+            tmp_path,
+            examples.two_inertias(I1, I2, **(shaft or {})),
+            {**scenario, "event_resolution": levels + 4},
+        )
         zero = [t for t, kind, what in finer.events if kind == "lock" and what == "C"][0]
     assert 0.0 <= locks[0] - zero < 1e-2 * fine  # just past it (``zero._AIM``)
 
@@ -334,7 +303,7 @@ def test_aerodynamic_drag_on_two_bodies(tmp_path, engaged):
     }
     if engaged:
         scenario["initial_engaged"] = ["C"]
-    r = _run(tmp_path, _two(), scenario)
+    r = _run(tmp_path, examples.two_inertias(I1, I2), scenario)
     ia, ib = I1 + va, I2 + vb
     t = r.t
     if engaged:
@@ -364,7 +333,11 @@ def test_a_run_that_overflows_is_a_model_error(tmp_path, capsys, what):
         scenario["torques"] = [{"type": "constant", "body": "b", "value": 1e300}]
     else:
         scenario["initial_speeds"] = {"a": 1.0, "b": 1e200}
-    path = _write(tmp_path, _two({"stiffness": 100.0, "damping": 0.1}, clutch=False), scenario)
+    path = _write(
+        tmp_path,
+        examples.two_inertias(I1, I2, clutch=False, stiffness=100.0, damping=0.1),
+        scenario,
+    )
     with warnings.catch_warnings():
         warnings.simplefilter("error")
         code = main(["simulate", str(path), "--quiet"])
