@@ -34,7 +34,7 @@ import numpy as np
 import pytest
 import yaml
 
-from plantrain import ConfigError
+from plantrain import ConfigError, examples
 from plantrain.config.scenario import load_scenario
 from plantrain.dynamics.simulate import build_model, simulate, simulate_model
 
@@ -131,25 +131,6 @@ def _stored(r, k: float, ks: float, b, extra_inertia: dict | None = None) -> np.
     springs = springs + 0.5 * ks * (th[:, ix["in"]] - th[:, ix["s"]]) ** 2
     springs = springs + 0.5 * ks * (th[:, ix["c"]] - th[:, ix["out"]]) ** 2
     return kinetic + springs
-
-
-def _two(i1=0.02, i2=0.05, clutch=True, shafts=()) -> dict:
-    """Two shafts a and b, an optional clutch C between them, optional springs."""
-    out = {
-        "title": "two inertias",
-        "citation": "test",
-        "input": "a",
-        "output": "b",
-        "bodies": [
-            {"id": "a", "kind": "shaft", "inertia": i1},
-            {"id": "b", "kind": "shaft", "inertia": i2},
-        ],
-    }
-    if clutch:
-        out["clutches"] = [{"id": "C", "between": ["a", "b"]}]
-    if shafts:
-        out["shafts"] = list(shafts)
-    return out
 
 
 def _events(r, kind: str, detail: str | None = None) -> list[float]:
@@ -290,7 +271,7 @@ def test_ideal_lock_conserves_momentum(tmp_path, w1, w2):
     i1, i2, t1, h = 0.02, 0.05, 0.05, 1e-4
     r = _run(
         tmp_path,
-        _two(i1, i2),
+        examples.two_inertias(i1, i2),
         {
             "duration": 0.2,
             "step": h,
@@ -336,7 +317,7 @@ def _clutch_run(tmp_path, drive=None, h=1e-4, capacity=TC, mu=1.0, fill=0.0, on=
     }
     if drive is not None:
         sc["torques"] = [{"type": "step", "body": on, "time": T_DRIVE, "after": drive}]
-    return _run(tmp_path, _two(I1, I2), sc)
+    return _run(tmp_path, examples.two_inertias(I1, I2), sc)
 
 
 @pytest.mark.parametrize(
@@ -378,6 +359,31 @@ def test_friction_clutch_slip_time_and_loss(tmp_path, capacity, mu, fill):
     assert r.energy["stored_final"] == pytest.approx(0.5 * (I1 + I2) * W_COMMON**2, rel=1e-9)
 
 
+def _check_driven_lock(r, h: float, drive: float, slips: bool, on: str) -> None:
+    """The speeds after T_DRIVE of the locked clutch with the torque τ on body ``on``: both
+    at W_COMMON + τ/(I₁+I₂)·t while it holds; once it slips, ``on`` at (τ − T_c)/I_on and
+    the other at T_c/I_other, ``on`` ahead."""
+    other = "b" if on == "a" else "a"
+    i_on, i_other = {"a": I1, "b": I2}[on], {"a": I1, "b": I2}[other]
+    breaks = _events(r, "slip", "C")
+    w_on, w_other = r.speed(on), r.speed(other)
+    late = r.t > T_DRIVE + 2 * h
+    dt = r.t[late] - T_DRIVE
+    # the step torque is sampled on the steps, so it acts up to one step early: ≤ τ·h/I
+    tol = drive * h / i_on
+    if not slips:
+        assert breaks == []
+        np.testing.assert_allclose(w_on[late], W_COMMON + drive / (I1 + I2) * dt, atol=tol)
+        assert np.max(np.abs(w_on - w_other)[r.t > T1 + T_SLIP + 2 * h]) < 1e-9 * W0
+    else:
+        assert breaks == [pytest.approx(T_DRIVE, abs=h)]
+        np.testing.assert_allclose(w_on[late], W_COMMON + (drive - TC) / i_on * dt, atol=tol)
+        np.testing.assert_allclose(
+            w_other[late], W_COMMON + TC / i_other * dt, atol=TC * h / i_other
+        )
+        assert np.all(w_on[late] > w_other[late])
+
+
 @pytest.mark.parametrize(
     "drive, slips",
     [(0.8 * TC, False), (1.2 * TC, False), (3.0 * TC, True)],
@@ -390,21 +396,7 @@ def test_locked_friction_clutch_under_a_drive_torque(tmp_path, drive, slips):
     r = _clutch_run(tmp_path, drive, h)
     carried = drive * I2 / (I1 + I2)
     assert (carried > TC) == slips
-    breaks = _events(r, "slip", "C")
-    a, b = r.speed("a"), r.speed("b")
-    late = r.t > T_DRIVE + 2 * h
-    dt = r.t[late] - T_DRIVE
-    # the step torque is sampled on the steps, so it acts up to one step early: ≤ τ·h/I
-    tol = drive * h / I1
-    if not slips:
-        assert breaks == []
-        np.testing.assert_allclose(a[late], W_COMMON + drive / (I1 + I2) * dt, atol=tol)
-        assert np.max(np.abs(a - b)[r.t > T1 + T_SLIP + 2 * h]) < 1e-9 * W0
-    else:
-        assert breaks == [pytest.approx(T_DRIVE, abs=h)]
-        np.testing.assert_allclose(a[late], W_COMMON + (drive - TC) / I1 * dt, atol=tol)
-        np.testing.assert_allclose(b[late], W_COMMON + TC / I2 * dt, atol=TC * h / I2)
-        assert np.all(a[late] > b[late])
+    _check_driven_lock(r, h, drive, slips, on="a")
 
 
 @pytest.mark.parametrize(
@@ -419,19 +411,7 @@ def test_locked_friction_clutch_driven_on_its_other_side(tmp_path, drive, slips)
     r = _clutch_run(tmp_path, drive, h, on="b")
     carried = drive * I1 / (I1 + I2)
     assert (carried > TC) == slips
-    breaks = _events(r, "slip", "C")
-    a, b = r.speed("a"), r.speed("b")
-    late = r.t > T_DRIVE + 2 * h
-    dt = r.t[late] - T_DRIVE
-    if not slips:
-        assert breaks == []
-        np.testing.assert_allclose(b[late], W_COMMON + drive / (I1 + I2) * dt, atol=drive * h / I2)
-        assert np.max(np.abs(a - b)[r.t > T1 + T_SLIP + 2 * h]) < 1e-9 * W0
-    else:
-        assert breaks == [pytest.approx(T_DRIVE, abs=h)]
-        np.testing.assert_allclose(b[late], W_COMMON + (drive - TC) / I2 * dt, atol=drive * h / I2)
-        np.testing.assert_allclose(a[late], W_COMMON + TC / I1 * dt, atol=TC * h / I1)
-        assert np.all(b[late] > a[late])
+    _check_driven_lock(r, h, drive, slips, on="b")
 
 
 # --------------------------------------------------------------------------- 4. Coulomb friction
@@ -442,7 +422,7 @@ def test_coulomb_friction_under_a_constant_torque(tmp_path, tau):
     inertia, ts, duration = 0.02, 2.0, 0.2
     r = _run(
         tmp_path,
-        _two(inertia, 0.05, clutch=False),
+        examples.two_inertias(inertia, 0.05, clutch=False),
         {
             "duration": duration,
             "step": 1e-4,
@@ -471,7 +451,7 @@ def test_coulomb_friction_stops_around_each_torque_zero(tmp_path):
     amplitude, f, ts = 1.0, 2.0, 0.25
     r = _run(
         tmp_path,
-        _two(1e-5, 0.05, clutch=False),
+        examples.two_inertias(1e-5, 0.05, clutch=False),
         {
             "duration": 1.1,
             "step": 1e-4,
@@ -584,7 +564,7 @@ def test_ideal_clutch_engage_and_release_against_oscillators(tmp_path):
     ]
     r = _run(
         tmp_path,
-        _two(ia, ib, shafts=shafts),
+        examples.two_inertias(ia, ib, shafts=shafts),
         {
             "duration": 0.25,
             "step": h,
@@ -636,7 +616,7 @@ def test_ideal_clutch_engage_and_release_against_oscillators(tmp_path):
 
 def _rejected(tmp_path, lines: list[str]) -> ConfigError:
     """The error of a scenario written line by line, on the two-body train."""
-    (tmp_path / "train.yaml").write_text(yaml.safe_dump(_two(), sort_keys=False))
+    (tmp_path / "train.yaml").write_text(yaml.safe_dump(examples.two_inertias(), sort_keys=False))
     path = tmp_path / "scenario.yaml"
     path.write_text("\n".join([*lines, ""]))
     with pytest.raises(ConfigError) as info:
@@ -733,7 +713,7 @@ def test_a_torque_entry_that_fails_its_own_check_is_named_as_the_entry(tmp_path)
 
 def test_a_transmission_given_as_the_scenario_says_so(tmp_path):
     path = tmp_path / "train.yaml"
-    path.write_text(yaml.safe_dump(_two(), sort_keys=False))
+    path.write_text(yaml.safe_dump(examples.two_inertias(), sort_keys=False))
     with pytest.raises(ConfigError) as info:
         load_scenario(path)
     (issue,) = info.value.issues
@@ -754,7 +734,7 @@ def test_schedule_entry_at_time_zero_is_applied_or_rejected(tmp_path, model):
         "schedule": [{"time": 0.0, "engage": ["C"]}],
     }
     try:
-        r = _run(tmp_path, _two(i1, i2), scenario)
+        r = _run(tmp_path, examples.two_inertias(i1, i2), scenario)
     except ConfigError as exc:
         assert any(i.path[:1] == ("schedule",) for i in exc.issues)
         return
@@ -840,7 +820,7 @@ def test_a_window_from_a_snapshot_continues_the_run(tmp_path):
         "elements": {"C": {"model": "friction", "capacity": TC, "fill_time": fill}},
         "schedule": [{"time": T1, "engage": ["C"]}, {"time": t_stop}],
     }
-    full = _run(tmp_path, _two(I1, I2), sc)
+    full = _run(tmp_path, examples.two_inertias(I1, I2), sc)
     start = full.snapshot(t_stop)
     assert start.t == pytest.approx(t_stop, abs=1e-12) and start.engaged == {"C"}
     assert start.ramps["C"].t_on == pytest.approx(T1)
@@ -873,7 +853,7 @@ def test_a_window_without_a_snapshot_starts_from_the_scenario_state(tmp_path):
     at rest until 0.05 s, then ω = τ·(t − 0.05)/I."""
     r = _run(
         tmp_path,
-        _two(I1, I2, clutch=False),
+        examples.two_inertias(I1, I2, clutch=False),
         {"duration": 0.2, "step": 1e-4,
          "torques": [{"type": "step", "body": "a", "time": 0.05, "after": 1.0}]},
     )  # fmt: skip
