@@ -754,7 +754,7 @@ def test_random_scenarios_stay_finite_and_balance_energy(data):
     assert abs(e["balance_error"]) <= 1e-6 * scale, e
 
 
-def test_a_friction_clutch_on_a_ringing_sun_creates_no_energy():
+def test_a_friction_clutch_on_a_ringing_sun_creates_no_energy(write_scenario):
     """Found by the property above (shrunk by hand): a light sun rings against its planets
     (9.5e4 rad/s, a period of 66 µs, under the 100 µs step) while a friction clutch joins
     it to the ring. Coulomb friction can only take energy out, so with no source the stored
@@ -790,17 +790,14 @@ def test_a_friction_clutch_on_a_ringing_sun_creates_no_energy():
         "schedule": [{"time": 0.0, "engage": ["C"]}],
         "elements": {"C": {"model": "friction", "capacity": 10.0}},
     }
-    with tempfile.TemporaryDirectory() as tmp:
-        Path(tmp, "train.yaml").write_text(yaml.safe_dump(train, sort_keys=False))
-        Path(tmp, "scenario.yaml").write_text(yaml.safe_dump(scenario, sort_keys=False))
-        r = simulate(*load_scenario(Path(tmp, "scenario.yaml")))
+    r = simulate(*load_scenario(write_scenario(train, scenario)))
     e = r.energy
     assert e["source_work"] == 0.0
     assert e["stored_final"] <= e["stored_initial"], e
     assert e["clutch_slip"] >= 0.0, e
 
 
-def test_energy_closes_across_contact_changes_of_a_damped_mesh():
+def test_energy_closes_across_contact_changes_of_a_damped_mesh(write_scenario):
     """Found by the property above (shrunk, then cut by hand): a double-pinion set with its
     ring linked to its sun, backlash 5 µm and damped meshes; the sun is braked at 0.6 ms.
     Two contact changes; the account misses 1.4e-10 J of 4.7e-6 J moved (3e-5). Without
@@ -855,10 +852,7 @@ def test_energy_closes_across_contact_changes_of_a_damped_mesh():
         "backlash": {"default": 5.0e-6},
         "schedule": [{"time": 0.0006, "engage": ["B1"]}],
     }
-    with tempfile.TemporaryDirectory() as tmp:
-        Path(tmp, "train.yaml").write_text(yaml.safe_dump(train, sort_keys=False))
-        Path(tmp, "scenario.yaml").write_text(yaml.safe_dump(scenario, sort_keys=False))
-        r = simulate(*load_scenario(Path(tmp, "scenario.yaml")))
+    r = simulate(*load_scenario(write_scenario(train, scenario)))
     e = r.energy
     scale = abs(e["source_work"]) + e["stored_initial"] + e["stored_final"]
     scale += sum(abs(e[k]) for k in _LOSSES)
