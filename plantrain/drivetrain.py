@@ -256,7 +256,12 @@ class Drivetrain:
         else:
             named = [(str(g).upper(), self.gear(g)) for g in gears]
         spectra = [(n, st.analysis, st.modes(damped=False).frequencies_hz) for n, st in named]
-        return campbell(self.meshes, spectra, speed, harmonics, module)
+        from .structure.graph import edges_of
+
+        meshes = edges_of(
+            self.graph("lumped"), "mesh"
+        )  # one order per set, however planets are modelled
+        return campbell(meshes, spectra, speed, harmonics, module)
 
     def draw(self, engaged: Iterable[str] = (), ax: Any = None) -> Figure:
         """The topology drawn with ``engaged`` closed; into ``ax`` when given."""

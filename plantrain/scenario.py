@@ -10,7 +10,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING
 
 from .config.scenario import Scenario as ScenarioData
 from .drivetrain import Drivetrain
@@ -90,9 +90,5 @@ def simulate(
     if isinstance(initial, State):
         data = data.model_copy(update={"initial_engaged": list(initial.engaged)})
         initial = None
-    kwargs: dict[str, Any] = {"progress": progress}
-    if t_span is not None:
-        kwargs["t_span"] = t_span
-    if initial is not None:
-        kwargs["initial"] = initial
-    return run(data, scenario.drivetrain.transmission, **kwargs)
+    t = scenario.drivetrain.transmission
+    return run(data, t, t_span=t_span, initial=initial, progress=progress)
