@@ -138,24 +138,21 @@ def _scalar(node: yaml.Node, path: Path_, smap: SourceMap, loader: _Loader) -> A
     try:
         return loader.construct_object(node, deep=True)
     except (ValueError, TypeError, KeyError, AttributeError):
-        line, col = _pos(node.start_mark)
         tag = node.tag.rsplit(":", 1)[-1]
-        raise ConfigError(
-            [
-                Issue(
-                    f"cannot read {shorten(repr(node.value))} as {tag}",
-                    path,
-                    smap.file,
-                    line,
-                    col,
-                    "write a plain number of sensible length or a text, without `!!` tags",
-                )
-            ]
+        raise _located(
+            f"cannot read {shorten(repr(node.value))} as {tag}",
+            node,
+            path,
+            smap,
+            "write a plain number of sensible length or a text, without `!!` tags",
         ) from None
 
 
-def _located(message: str, node: yaml.Node, path: Path_, smap: SourceMap, hint: str) -> ConfigError:
-    line, col = _pos(node.start_mark)
+def _located(
+    message: str, at: yaml.Node | yaml.Mark, path: Path_, smap: SourceMap, hint: str
+) -> ConfigError:
+    """One issue placed at a node's start (or at a mark) of the file being read."""
+    line, col = _pos(at.start_mark if isinstance(at, yaml.Node) else at)
     return ConfigError([Issue(message, path, smap.file, line, col, hint)])
 
 
@@ -205,18 +202,12 @@ def _construct(
                 "drop the `!!` or `!` tag: plain mappings and lists only",
             )
         if id(node) in active:
-            line, col = _pos(node.start_mark)
-            raise ConfigError(
-                [
-                    Issue(
-                        "an alias (`*name`) refers to the collection that contains it",
-                        path,
-                        smap.file,
-                        line,
-                        col,
-                        "an anchor cannot be used inside itself",
-                    )
-                ]
+            raise _located(
+                "an alias (`*name`) refers to the collection that contains it",
+                node,
+                path,
+                smap,
+                "an anchor cannot be used inside itself",
             )
         active = active | {id(node)}
     if isinstance(node, yaml.MappingNode):
@@ -245,18 +236,12 @@ def _construct(
             key = str(key)
             sub = (*path, key)
             if key in out:
-                line, col = _pos(key_node.start_mark)
-                raise ConfigError(
-                    [
-                        Issue(
-                            f"key '{key}' is written twice",
-                            sub,
-                            smap.file,
-                            line,
-                            col,
-                            f"first written at line {smap.keys[sub][0]}; keep one of them",
-                        )
-                    ]
+                raise _located(
+                    f"key '{key}' is written twice",
+                    key_node,
+                    sub,
+                    smap,
+                    f"first written at line {smap.keys[sub][0]}; keep one of them",
                 )
             smap.keys[sub] = _pos(key_node.start_mark)
             out[key] = _construct(value_node, sub, smap, loader, active)
@@ -287,19 +272,13 @@ def load_yaml(text: str, file: str = "<input>") -> tuple[Any, SourceMap]:
             )
         data = _construct(node, (), smap, loader)
     except _TooDeep as exc:
-        line, col = _pos(exc.mark)
-        raise ConfigError(
-            [
-                Issue(
-                    f"the data is nested more than {MAX_DEPTH} levels deep",
-                    (),
-                    file,
-                    line,
-                    col,
-                    "a transmission or scenario needs a few levels; check for unclosed "
-                    "or repeated `[` and `{`, or aliases (`*name`) nested in aliases",
-                )
-            ]
+        raise _located(
+            f"the data is nested more than {MAX_DEPTH} levels deep",
+            exc.mark,
+            (),
+            smap,
+            "a transmission or scenario needs a few levels; check for unclosed "
+            "or repeated `[` and `{`, or aliases (`*name`) nested in aliases",
         ) from None
     except yaml.MarkedYAMLError as exc:
         mark = exc.problem_mark or exc.context_mark
