@@ -80,9 +80,6 @@ def check_engaged(
     return tuple(sorted(set(out)))
 
 
-_check_engaged = check_engaged  # the former private name, still imported by the analyses
-
-
 def merge(
     g: nx.MultiGraph,
     engaged: Iterable[str] = (),
