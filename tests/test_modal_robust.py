@@ -169,6 +169,7 @@ def test_two_sets_locked_by_links_with_a_sun_brake(tmp_path, capsys):
     dof = d["rigid_body_modes"]
     assert dof == 4 - np.linalg.matrix_rank(np.array(rows))
     np.testing.assert_allclose(d["frequencies_rad_s"], np.sqrt(w2[dof:]), rtol=1e-9)
+    assert len(d["damping_ratios"]) == len(d["frequencies_rad_s"])  # one per mode, not none
     assert all(z is not None and 0 < z < 1 for z in d["damping_ratios"])
 
 
@@ -403,6 +404,7 @@ def test_neutral_states_report_several_rigid_body_modes(capsys, engage, dof):
     n = len(d["coordinates"])
     assert len(d["frequencies_rad_s"]) == n - dof
     assert all(w > 0 for w in d["frequencies_rad_s"])
+    assert len(d["damping_ratios"]) == n - dof  # one per elastic mode, not none
     assert all(z is not None and 0 < z < 1 for z in d["damping_ratios"])
 
 
