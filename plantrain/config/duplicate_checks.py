@@ -3,23 +3,31 @@ twice), a mesh two sets share is warned (a planet meshing two rings can only be 
 
 from __future__ import annotations
 
-from typing import Any
+from collections.abc import Hashable, Iterable, Iterator
+from typing import TypeVar
 
 from ..errors import AT, Issue, shorten
 from .naming import meshes
 from .schema import Transmission, Where
 
+K = TypeVar("K", bound=Hashable)
+
+
+def _repeats(keys: Iterable[K]) -> Iterator[tuple[int, int]]:
+    """``(i, first)`` for each item whose key an earlier item, at ``first``, already had."""
+    seen: dict[K, int] = {}
+    for i, key in enumerate(keys):
+        first = seen.setdefault(key, i)
+        if first != i:
+            yield i, first
+
 
 def duplicate_issues(t: Transmission) -> list[Issue]:
     """A set or gear pair written twice would count its mesh stiffness twice."""
     errors: list[Issue] = []
-    sets: dict[tuple[Any, ...], int] = {}
-    for i, ps in enumerate(t.planetary_sets):
-        key = (ps.type, ps.carrier, tuple(sorted(ps.members.items())))
-        if key not in sets:
-            sets[key] = i
-            continue
-        first = t.planetary_sets[sets[key]]
+    sets = t.planetary_sets
+    for i, j in _repeats((ps.type, ps.carrier, tuple(sorted(ps.members.items()))) for ps in sets):
+        ps, first = sets[i], sets[j]
         errors.append(
             Issue(
                 f"set '{shorten(ps.id)}' repeats set '{shorten(first.id)}': the same carrier "
@@ -27,23 +35,19 @@ def duplicate_issues(t: Transmission) -> list[Issue]:
                 ("planetary_sets", i, "members"),
                 hint="its meshes would count twice (twice the stiffness); remove one "
                 f"(set '{shorten(first.id)}' is at {AT})",
-                cite=("planetary_sets", sets[key], "members"),
+                cite=("planetary_sets", j, "members"),
             )
         )
-    pairs: dict[frozenset[str], int] = {}
-    for i, gp in enumerate(t.gear_pairs):
-        gears = frozenset(gp.gears)
-        if gears not in pairs:
-            pairs[gears] = i
-            continue
-        first_pair = t.gear_pairs[pairs[gears]]
+    pairs = t.gear_pairs
+    for i, j in _repeats(frozenset(gp.gears) for gp in pairs):
+        gp, first_pair = pairs[i], pairs[j]
         errors.append(
             Issue(
                 f"gear pair '{shorten(gp.id)}' repeats '{shorten(first_pair.id)}': the same gears",
                 ("gear_pairs", i, "gears"),
                 hint="two gears mesh once; a second pair would double the mesh stiffness "
                 f"(pair '{shorten(first_pair.id)}' is at {AT})",
-                cite=("gear_pairs", pairs[gears], "gears"),
+                cite=("gear_pairs", j, "gears"),
             )
         )
     return errors
@@ -54,12 +58,9 @@ def duplicate_mesh_warnings(t: Transmission) -> list[Issue]:
     ring) hold the same mesh twice. A planet that meshes two rings can only be written so,
     hence a warning: the shared mesh's stiffness counts twice."""
     warnings: list[Issue] = []
-    seen: dict[tuple[frozenset[str], str | None], str] = {}
-    for m in meshes(t):
-        key = (frozenset(m.gears), m.carrier)
-        if key not in seen:
-            seen[key] = m.id
-            continue
+    ms = meshes(t)
+    for i, j in _repeats((frozenset(m.gears), m.carrier) for m in ms):
+        m = ms[i]
         a, b = sorted(m.gears)
         # a set's mesh is named at its second member, a gear pair at its gears
         path: Where = (
@@ -68,7 +69,7 @@ def duplicate_mesh_warnings(t: Transmission) -> list[Issue]:
         warnings.append(
             Issue(
                 f"mesh '{shorten(m.id)}' joins '{shorten(a)}' and '{shorten(b)}' as "
-                f"'{shorten(seen[key])}' does: its stiffness counts twice",
+                f"'{shorten(ms[j].id)}' does: its stiffness counts twice",
                 path,
                 hint="if the planet really meshes one sun and two rings, halve the shared "
                 "mesh's stiffness in each set; otherwise check the members",
