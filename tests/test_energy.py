@@ -373,6 +373,7 @@ def test_the_compiled_loop_stops_at_the_first_step_that_is_not_finite():
         Settings(h, 0, (1 << levels) * 10**6, 0),
         Tally(np.zeros((4, 2)), np.zeros(4), np.zeros(N_ENERGY),
               np.zeros(N_COUNTS, dtype=np.int64), np.zeros(0), fault),
+        np.zeros(1),  # lead, given as the simulation gives it (one compiled specialization)
     )  # fmt: skip
     assert status == STATUS_NONFINITE and P == 1 << levels
     assert fault[0] == 1
