@@ -11,6 +11,8 @@ and the source map of a file places it at its line afterwards
 
 from __future__ import annotations
 
+from collections.abc import Iterable, Sequence
+
 from ..errors import AT, Issue, shorten
 from .diagnostics import oddities, ring_fit
 from .duplicate_checks import duplicate_issues, duplicate_mesh_warnings
@@ -159,17 +161,8 @@ def _set_issues(
 def _member_issues(
     bodies: _Bodies, ps: PlanetarySet, where: Where, planet_carrier: dict[str, str]
 ) -> list[Issue]:
-    errors: list[Issue] = []
-    for role in ps.members:
-        if role not in ps.roles:
-            errors.append(
-                Issue(
-                    f"'{shorten(role)}' is not a member of a {ps.type} set",
-                    (*where, "members", role),
-                    hint=did_you_mean(role, ps.roles, f"members: {', '.join(ps.roles)}"),
-                    at_key=True,
-                )
-            )
+    what = f"a member of a {ps.type} set"
+    errors = _unknown_keys(ps.members, ps.roles, what, where, "members", "members")
     for role in ps.roles:
         if role not in ps.members:
             errors.append(
@@ -214,19 +207,27 @@ def _member_issues(
     return errors
 
 
+def _unknown_keys(
+    given: Iterable[str], allowed: Sequence[str], what: str, where: Where, field: str, label: str
+) -> list[Issue]:
+    """Each key written under ``field`` that is none of ``allowed`` (``what`` it is not),
+    placed at the key, with the nearest allowed one as the hint, else ``label: <allowed>``."""
+    return [
+        Issue(
+            f"'{shorten(key)}' is not {what}",
+            (*where, field, key),
+            hint=did_you_mean(key, allowed, f"{label}: {', '.join(allowed)}"),
+            at_key=True,
+        )
+        for key in given
+        if key not in allowed
+    ]
+
+
 def _set_mesh_issues(t: Transmission, ps: PlanetarySet, where: Where) -> list[Issue]:
-    errors: list[Issue] = []
     layout = list(ps.mesh_layout)
-    for name in ps.meshes:
-        if name not in ps.mesh_layout:
-            errors.append(
-                Issue(
-                    f"'{shorten(name)}' is not a mesh of a {ps.type} set",
-                    (*where, "meshes", name),
-                    hint=did_you_mean(name, layout, f"meshes: {', '.join(layout)}"),
-                    at_key=True,
-                )
-            )
+    what = f"a mesh of a {ps.type} set"
+    errors = _unknown_keys(ps.meshes, layout, what, where, "meshes", "meshes")
     for name in layout:
         if name not in ps.meshes and t.mesh_defaults is None:
             errors.append(
@@ -271,16 +272,7 @@ def _geometry_issues(part: Geared, where: Where, roles: tuple[str, ...]) -> list
                     hint=f"give `{role}:` under `{name}`",
                 )
             )
-    for role in geo:
-        if role not in roles:
-            issues.append(
-                Issue(
-                    f"'{shorten(role)}' is not a member here",
-                    (*where, name, role),
-                    hint=did_you_mean(role, roles, f"members: {', '.join(roles)}"),
-                    at_key=True,
-                )
-            )
+    issues += _unknown_keys(geo, roles, "a member here", where, name, "members")
     if part.teeth is not None:
         for role, z in part.teeth.items():
             if not TEETH_MIN <= z <= TEETH_MAX:
