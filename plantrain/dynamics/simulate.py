@@ -22,22 +22,15 @@ import numpy as np
 from ..config.scenario import Scenario
 from ..config.schema import Transmission
 from .faults import matrices_overflow
-from .model import Joint, Model, Ramp, build_model
-from .results import Phase, SimulationResult
+from .model import Model, build_model
+from .results import SimulationResult
 from .run import Run
 from .start import Snapshot, run_span
-from .systems import Bank, LockSet, System
 
 __all__ = [
-    "Bank",
-    "Joint",
-    "LockSet",
     "Model",
-    "Phase",
-    "Ramp",
     "SimulationResult",
     "Snapshot",
-    "System",
     "build_model",
     "simulate",
     "simulate_model",
