@@ -17,16 +17,12 @@ from pydantic import (
     ConfigDict,
     Field,
     PrivateAttr,
-    StrictFloat,
     StrictInt,
     model_validator,
 )
 
 from ..errors import Issue
-from .schema import Id, NonNegative, Positive
-
-# a number: YAML's `true` is not 1.0 and a quoted "2.5" is a text; an int is a fine float
-Real = Annotated[StrictFloat, Field(allow_inf_nan=False)]
+from .schema import Id, NonNegative, Positive, Real
 
 
 class _Model(BaseModel):
