@@ -17,7 +17,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import ModelError, SolverError
-from ..structure.assembly import FullSystem, ReducedSystem
+from ..structure.assembly import FullSystem, ReducedSystem, weighted_gram
 from .damped import damped_modes
 from .linalg import DefiniteModes, definite_modes, generalized_modes, null_space, rank
 
@@ -76,10 +76,6 @@ def kinematic_dof(full: FullSystem, system: ReducedSystem) -> int:
     return len(system.coordinates) - rank(rows)
 
 
-def _gram(rows: np.ndarray, w: np.ndarray) -> np.ndarray:
-    return rows.T @ (w[:, None] * rows)
-
-
 def _same(a: np.ndarray, b: np.ndarray) -> bool:
     return bool(np.allclose(a, b, rtol=0.0, atol=1e-10 * max(np.abs(b).max(initial=0.0), 1e-300)))
 
@@ -97,7 +93,7 @@ def modes(full: FullSystem, system: ReducedSystem, damped: bool = True) -> Modes
     if np.any(M != np.diag(m)) or not np.all(np.isfinite(m)) or np.any(m <= 0):
         raise SolverError("modal analysis needs a diagonal mass matrix with positive inertias")
     rows, k, c, km, ks = _spring_rows(full, system)
-    structural = _same(_gram(rows, k), K)
+    structural = _same(weighted_gram(rows, k), K)
     try:
         if structural:
             dof = kinematic_dof(full, system)
@@ -119,11 +115,11 @@ def modes(full: FullSystem, system: ReducedSystem, damped: bool = True) -> Modes
     }  # φᵀMφ = 1, so each body's share is m·φ²
     wd, zeta = np.full(n - dof, np.nan), np.full(n - dof, np.nan)
     if damped and n > dof:
-        if structural and _same(_gram(rows, c), C):
+        if structural and _same(weighted_gram(rows, c), C):
             # Φᵀ·C·Φ from the deflections: (√c·δ)ᵀ(√c·δ) = Σ·Uᵀ·diag(c/k)·U·Σ, no product
             # of graded matrices; the rigid-body modes deflect nothing, so take no damping
             Ue = und.deflections[:, dof:] * omega[None, :]
-            Chat, w, rigid = _gram(Ue, c / k), omega, 0
+            Chat, w, rigid = weighted_gram(Ue, c / k), omega, 0
         else:
             Phi = und.shapes
             Chat, w, rigid = Phi.T @ C @ Phi, und.omega, dof

@@ -96,18 +96,16 @@ class FullSystem:
 
     @cached_property
     def K(self) -> np.ndarray:
-        return _weighted_gram(self.R, self.mesh_stiffness) + _weighted_gram(
+        return weighted_gram(self.R, self.mesh_stiffness) + weighted_gram(
             self.D, self.shaft_stiffness
         )
 
     @cached_property
     def C(self) -> np.ndarray:
-        return _weighted_gram(self.R, self.mesh_damping) + _weighted_gram(
-            self.D, self.shaft_damping
-        )
+        return weighted_gram(self.R, self.mesh_damping) + weighted_gram(self.D, self.shaft_damping)
 
 
-def _weighted_gram(A: np.ndarray, w: np.ndarray) -> np.ndarray:
+def weighted_gram(A: np.ndarray, w: np.ndarray) -> np.ndarray:
     """Aᵀ·diag(w)·A."""
     return A.T @ (w[:, None] * A)
 
