@@ -11,6 +11,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
+from .naming import planet_counts
+
 if TYPE_CHECKING:
     from .schema import Transmission
 
@@ -60,13 +62,7 @@ def run_work(
 
 def individual_planet_coordinates(t: Transmission) -> int:
     """Bodies of the model with one coordinate per planet (each planet body counted n times)."""
-    count = {
-        body: ps.planets
-        for ps in t.planetary_sets
-        for role, body in ps.members.items()
-        if role.startswith("planet")
-    }
-    return len(t.bodies) + sum(n - 1 for n in count.values())
+    return len(t.bodies) + sum(n - 1 for n in planet_counts(t).values())
 
 
 def too_many_coordinates(t: Transmission) -> TooMuchWork | None:

@@ -46,6 +46,17 @@ def planet_copy_id(body: str, planet: int) -> str:
     return f"{body}.{planet}"
 
 
+def planet_counts(t: Transmission) -> dict[str, int]:
+    """Planet body → the n planets it stands for (its set's ``planets``): with one
+    coordinate per planet it becomes ``<planet>.1 … <planet>.n``."""
+    return {
+        body: ps.planets
+        for ps in t.planetary_sets
+        for role, body in ps.members.items()
+        if role.startswith("planet")
+    }
+
+
 @dataclass(frozen=True)
 class MeshSpec:
     """One mesh as the file writes it: a planetary set's mesh or a gear pair."""

@@ -13,7 +13,7 @@ from typing import Literal
 
 import networkx as nx
 
-from ..config.naming import MeshSpec, element_order, meshes, planet_copy_id
+from ..config.naming import MeshSpec, element_order, meshes, planet_copy_id, planet_counts
 from ..config.schema import GROUND, GearPair, Mesh, PlanetarySet, Transmission, checked
 
 PlanetModel = Literal["lumped", "individual"]
@@ -151,11 +151,7 @@ def _add_edge(g: nx.MultiGraph, u: str, v: str, kind: str, element: Edge) -> Non
 def _add_bodies(g: nx.MultiGraph, t: Transmission, planets: PlanetModel) -> None:
     """A node per body (per planet with individual planets), then ground. ``count`` is the
     number of planets a node stands for, ``copy`` its planet number k (0: not a copy)."""
-    planet_count: dict[str, int] = {}
-    for ps in t.planetary_sets:
-        for role, body_id in ps.members.items():
-            if role.startswith("planet"):
-                planet_count[body_id] = ps.planets
+    planet_count = planet_counts(t)
     for b in t.bodies:
         n = planet_count.get(b.id, 1)
         copies = _planet_copies(b.id, n, planets) if b.id in planet_count else [b.id]
