@@ -4,27 +4,24 @@ into a test's own folder; and the cold-cache warm-up of the compiled dynamics ke
 
 The kernel warm-up. numba compiles the simulation kernel on its first use, once per checkout
 (~40 s of CPU), then loads it from its cache. A session whose selection holds both tests that
-simulate and tests that do not starts that compilation in a separate process at once, runs
-the tests that do not simulate first (on the other core, meanwhile) and the others after the
-process has written the cache. A test "simulates" when it carries the ``kernel`` marker, or
-its function, one of its fixtures, or a function of their module that they call names a value
-of :mod:`plantrain.dynamics` or the word ``simulate``; tests keep their order inside each
-group. ``PLANTRAIN_TEST_WARMUP=0`` turns the warm-up (not the order) off; with
-pytest-xdist's workers it is off too (they are the parallel processes).
+simulate (marked ``kernel``: a module's ``pytestmark`` or the test's decorator) and tests that
+do not starts that compilation in a separate process at once, runs the unmarked tests first
+(on the other core, meanwhile) and the marked ones after the process has written the cache;
+tests keep their order inside each group. An unmarked test that simulates is still right,
+only slower: it compiles for itself. ``PLANTRAIN_TEST_WARMUP=0`` turns the warm-up (not the
+order) off; with pytest-xdist's workers it is off too (they are the parallel processes).
 """
 
 from __future__ import annotations
 
-import inspect
 import json
 import os
 import shutil
 import subprocess
 import sys
-from collections.abc import Callable, Iterator
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
-from types import CodeType, ModuleType
 from typing import Any
 
 import pytest
@@ -233,60 +230,8 @@ _LATE = pytest.StashKey[frozenset[str]]()
 _warmup: subprocess.Popen[bytes] | None = None
 
 
-def _from_dynamics(value: object) -> bool:
-    try:
-        name = value.__name__ if isinstance(value, ModuleType) else getattr(value, "__module__", "")
-    except Exception:  # an object without a module, or one whose attributes raise
-        return False
-    return isinstance(name, str) and name.startswith("plantrain.dynamics")
-
-
-def _codes(code: CodeType) -> Iterator[CodeType]:
-    yield code
-    for const in code.co_consts:
-        if isinstance(const, CodeType):
-            yield from _codes(const)
-
-
-def _says_simulate(const: object) -> bool:
-    """The word as a constant, alone or in a constant tuple (``["simulate", ...]``)."""
-    if isinstance(const, (tuple, frozenset)):
-        return any(_says_simulate(k) for k in const)
-    return const == "simulate"
-
-
-def _reaches_dynamics(fn: object, seen: set[int]) -> bool:
-    """Whether ``fn``, or a function of its own module that it names, names a value of
-    plantrain.dynamics, or ``simulate`` (as a name, an attribute or a command-line word)."""
-    fn = getattr(getattr(fn, "hypothesis", None), "inner_test", fn)  # a @given test
-    fn = inspect.unwrap(fn) if callable(fn) else fn
-    code, names = getattr(fn, "__code__", None), getattr(fn, "__globals__", None)
-    if not isinstance(code, CodeType) or not isinstance(names, dict) or id(fn) in seen:
-        return False
-    seen.add(id(fn))
-    for c in _codes(code):
-        if "simulate" in c.co_names or any(_says_simulate(k) for k in c.co_consts):
-            return True
-        for name in c.co_names:
-            value = names.get(name)
-            if _from_dynamics(value):
-                return True
-            if getattr(value, "__globals__", None) is names and _reaches_dynamics(value, seen):
-                return True
-    return False
-
-
 def _simulates(item: pytest.Item) -> bool:
-    """Marked ``kernel``, or its test function or one of its fixtures reaches the dynamics."""
-    if item.get_closest_marker("kernel") is not None:
-        return True
-    if not isinstance(item, pytest.Function):
-        return False
-    seen: set[int] = set()
-    fixtures = [
-        d.func for defs in item._fixtureinfo.name2fixturedefs.values() for d in defs
-    ]  # pytest keeps no public list of an item's fixture functions
-    return any(_reaches_dynamics(fn, seen) for fn in [item.function, *fixtures])
+    return item.get_closest_marker("kernel") is not None
 
 
 @pytest.hookimpl(trylast=True)  # after -k / -m have deselected

@@ -188,6 +188,7 @@ def test_load_takes_the_planet_model():
     assert len(apart.graph()) - len(lumped.graph()) == planets - lumped_planets
 
 
+@pytest.mark.kernel
 def test_a_scenario_runs_alike_twice_and_from_a_given_clutch_state(configs_dir):
     from plantrain.dynamics import simulate as simulate_data
 

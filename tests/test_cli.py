@@ -139,6 +139,7 @@ def _short_section4(tmp_path: Path, duration: float = 0.5, extra: str = "") -> P
 
 
 @pytest.mark.kernel
+@pytest.mark.kernel
 def test_simulate_writes_csv_with_every_body(cli, tmp_path):
     csv_path = tmp_path / "run.csv"
     done = cli("simulate", _short_section4(tmp_path), "-o", csv_path, "--quiet")
@@ -157,6 +158,7 @@ def test_simulate_writes_csv_with_every_body(cli, tmp_path):
     assert lines[-1].endswith(",C_ru2")
 
 
+@pytest.mark.kernel
 def test_simulate_bad_scenario_exits_2_with_the_line(cli, tmp_path):
     scenario = _short_section4(tmp_path, extra="  - {time: 0.2, engage: [C_ru9]}\n")
     line = len(scenario.read_text().splitlines())

@@ -48,6 +48,8 @@ from plantrain.dynamics.simulate import simulate
 from plantrain.errors import ModelError
 from plantrain.output.cli import main
 
+pytestmark = pytest.mark.kernel  # runs the compiled dynamics kernel (tests/conftest.py)
+
 ROOT = Path(__file__).resolve().parents[1]
 I1, I2 = 0.02, 0.05
 MU = I1 * I2 / (I1 + I2)

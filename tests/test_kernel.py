@@ -29,6 +29,8 @@ from plantrain.dynamics.arrays import (
 )
 from plantrain.dynamics.levels import levels as build_levels
 
+pytestmark = pytest.mark.kernel  # runs the compiled dynamics kernel (tests/conftest.py)
+
 
 def _graze(eps: float, phase: float) -> tuple[int, np.ndarray]:
     """Steps tried over 200 steps of h = 1 ms, ω = 100 rad/s, against a 1e8 N/m contact."""

@@ -8,6 +8,8 @@ import scipy.linalg
 
 from plantrain.dynamics.expm import expm, expm_minus_identity
 
+pytestmark = pytest.mark.kernel  # runs the compiled dynamics kernel (tests/conftest.py)
+
 
 @pytest.mark.parametrize("scale", [0.0, 1e-3, 1.0, 30.0, 300.0])
 def test_expm_matches_scipy(scale):

@@ -72,6 +72,7 @@ def test_an_input_reached_through_a_link_is_still_refused(tmp_path: Path):
     check_outputs([tmp_path / "other.csv", None], [base])  # a new name is fine
 
 
+@pytest.mark.kernel
 def test_simulate_refusal_happens_before_the_run(copy_data, cli, monkeypatch):
     """The guard runs before the simulation: a refused output costs no computing."""
 

@@ -728,6 +728,7 @@ def scenarios(draw, d: Design) -> dict:
 _LOSSES = ("damping", "clutch_slip", "friction", "drag", "impacts")
 
 
+@pytest.mark.kernel
 @_settings(30, shrink=_SHRINK_RUNS)
 @given(st.data())
 def test_random_scenarios_stay_finite_and_balance_energy(data):
@@ -754,6 +755,7 @@ def test_random_scenarios_stay_finite_and_balance_energy(data):
     assert abs(e["balance_error"]) <= 1e-6 * scale, e
 
 
+@pytest.mark.kernel
 def test_a_friction_clutch_on_a_ringing_sun_creates_no_energy(write_scenario):
     """Found by the property above (shrunk by hand): a light sun rings against its planets
     (9.5e4 rad/s, a period of 66 µs, under the 100 µs step) while a friction clutch joins
@@ -797,6 +799,7 @@ def test_a_friction_clutch_on_a_ringing_sun_creates_no_energy(write_scenario):
     assert e["clutch_slip"] >= 0.0, e
 
 
+@pytest.mark.kernel
 def test_energy_closes_across_contact_changes_of_a_damped_mesh(write_scenario):
     """Found by the property above (shrunk, then cut by hand): a double-pinion set with its
     ring linked to its sun, backlash 5 µm and damped meshes; the sun is braked at 0.6 ms.

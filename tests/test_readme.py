@@ -155,6 +155,7 @@ def test_the_readme_has_a_python_block():
 @pytest.mark.parametrize(
     ("first_line", "text"), PYTHON_BLOCKS, ids=[f"line{n}" for n, _ in PYTHON_BLOCKS]
 )
+@pytest.mark.kernel
 def test_readme_python_block_runs(first_line, text, tmp_path, monkeypatch):
     shutil.copytree(ROOT / "configs", tmp_path / "configs")
     monkeypatch.chdir(tmp_path)

@@ -28,6 +28,8 @@ from plantrain.config.scenario import load_scenario
 from plantrain.dynamics.reference import reference_solve
 from plantrain.dynamics.simulate import simulate
 
+pytestmark = pytest.mark.kernel  # runs the compiled dynamics kernel (tests/conftest.py)
+
 ROOT = Path(__file__).resolve().parents[1]
 WINDOWS = {"reversal": (1.15, 1.5), "shift": (12.4, 12.9)}
 RATIO_SET2 = 1 + 0.0597 / 0.0358  # C_ru2 held

@@ -38,6 +38,8 @@ from plantrain import ConfigError, examples
 from plantrain.config.scenario import load_scenario
 from plantrain.dynamics.simulate import build_model, simulate, simulate_model
 
+pytestmark = pytest.mark.kernel  # runs the compiled dynamics kernel (tests/conftest.py)
+
 ROOT = Path(__file__).resolve().parents[1]
 
 # --------------------------------------------------------------------------- helpers

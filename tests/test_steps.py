@@ -20,6 +20,8 @@ from plantrain.dynamics.expm import expm
 from plantrain.dynamics.model import build_model
 from plantrain.dynamics.systems import LockSet, System
 
+pytestmark = pytest.mark.kernel  # runs the compiled dynamics kernel (tests/conftest.py)
+
 ROOT = Path(__file__).resolve().parents[1]
 LEVELS = 12
 
