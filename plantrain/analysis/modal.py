@@ -70,10 +70,14 @@ def kinematic_dof(full: FullSystem, system: ReducedSystem) -> int:
     Each row is scaled to unit length first, so the rank test (relative, 1e-10) sees neither
     the radii's units nor the stiffnesses; the inertias do not enter at all.
     """
-    rows = _spring_rows(full, system)[0]
+    return _rigid_dof(_spring_rows(full, system)[0], len(system.coordinates))
+
+
+def _rigid_dof(rows: np.ndarray, n: int) -> int:
+    """n less the rank of the spring rows, each scaled to unit length."""
     norms = np.linalg.norm(rows, axis=1)
     rows = rows[norms > 0] / norms[norms > 0, None]
-    return len(system.coordinates) - rank(rows)
+    return n - rank(rows)
 
 
 def _same(a: np.ndarray, b: np.ndarray) -> bool:
@@ -96,7 +100,7 @@ def modes(full: FullSystem, system: ReducedSystem, damped: bool = True) -> Modes
     structural = _same(weighted_gram(rows, k), K)
     try:
         if structural:
-            dof = kinematic_dof(full, system)
+            dof = _rigid_dof(rows, n)
             und = definite_modes(m, np.sqrt(k)[:, None] * rows, dof)
         else:
             und = generalized_modes(K, m)
